@@ -1,0 +1,537 @@
+"""Analysis of responses: Poincare sections, spectra, impact states, periods, chaos tests, classification.
+
+Every function here is a function of arrays (or of an object carrying arrays, such as ``integrate.Response``
+or a sweep ``xarray.Dataset``) and knows nothing about the integrator: it never steps the equation of motion.
+The one exception is deliberate and lazy: ``classify(response)`` without an ``lle`` argument imports
+``gearlib.integrate.largest_lyapunov`` inside the call, so this module imports without the integrator.
+
+Conventions (``docs/design.md``): dimensionless time tau, excitation (mesh) frequency Omega, one excitation
+period 2*pi/Omega in tau, Poincare section strobed at tau_n = (2*pi*n + phase)/Omega.
+
+Named constants (module top) and why they have the values they have
+-------------------------------------------------------------------
+``LLE_CHAOS_THRESHOLD = 0.01`` (per unit tau)
+    A periodic attractor of the damped gear pair has a strictly negative largest Lyapunov exponent
+    (the damping term 2*zeta*(eta1+eta2)*X' contracts phase volume: the two exponents sum to minus the
+    mean damping coefficient, about -0.14 per unit tau for zeta = 0.07), a quasi-periodic attractor (an
+    invariant torus) has 0, a chaotic one > 0. A finite-time estimate over ~10^3 excitation periods
+    (~10^4 tau) carries an error of order 1e-3, so 0.01 sits an order above that noise and an order
+    below the exponents of developed chaos in such oscillators (~0.05-0.2). Weak chaos with
+    0 < lle < 0.01 is reported as quasi-periodic: use ``K01`` (0-1 test) to cross-check.
+``PERIOD_RTOL = 1e-6``
+    Relative tolerance of ``detect_period``, scaled by the orbit size. Converged Poincare points of a
+    fixed-step integrator repeat to round-off (~1e-12 relative); chaotic points differ by a sizeable
+    fraction of the spread (even in banded chaos, bands are >~1e-3 of the spread wide). 1e-6 sits between.
+``PERIOD_RTOL_LOOSE = 1e-3``
+    Second try used by ``classify`` only when the first try found no period but the LLE is clearly
+    negative (lle < -LLE_CHAOS_THRESHOLD): a negative exponent proves a periodic attractor, so missing
+    repetition means a transient that is still converging (multiplier close to 1 in modulus near a
+    bifurcation). It is applied to the last half of the points.
+``K01_CHAOS_THRESHOLD = 0.5``
+    Split of the 0-1 test's K (which tends to 0 for regular, 1 for chaotic dynamics); used only when no
+    LLE is available (``sweep_labels`` without an ``lle`` variable, or ``lle`` = nan).
+``MAX_PERIOD = 64``
+    Largest period searched. Periods above it are reported as non-periodic.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
+    "IMPACT_STATES", "MOTION_KINDS",
+    "poincare_section", "spectrum", "spectrum_3d", "impact_state", "detect_period", "zero_one_test",
+    "Motion", "classify", "sweep_labels",
+]
+
+LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau
+PERIOD_RTOL = 1e-6              # detect_period: tol = atol + rtol*max(1, spread)
+PERIOD_RTOL_LOOSE = 1e-3        # classify: second try when lle < -LLE_CHAOS_THRESHOLD
+K01_CHAOS_THRESHOLD = 0.5       # 0-1 test split when no LLE is available
+MAX_PERIOD = 64
+ZERO_ONE_SEED = 20190101        # fixed seed of the random c values of the 0-1 test (reproducible K)
+
+IMPACT_STATES = ("none", "single-sided", "double-sided")
+MOTION_KINDS = ("periodic", "quasi-periodic", "chaotic", "diverged")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Poincare section
+# ---------------------------------------------------------------------------------------------------------
+def poincare_section(tau, X, V, Omega, phase=0.0):
+    """Strobe (X, V) at tau_n = (2*pi*n + phase)/Omega for every integer n inside [tau[0], tau[-1]].
+
+    Between the two bracketing samples k, k+1 (h = tau[k+1] - tau[k], t = (tau_n - tau[k])/h) X is the
+    cubic Hermite interpolant with end slopes V[k], V[k+1]:
+        X(t) = h00 X_k + h h10 V_k + h01 X_{k+1} + h h11 V_{k+1},
+        h00 = 2t^3-3t^2+1, h10 = t^3-2t^2+t, h01 = -2t^3+3t^2, h11 = t^3-t^2,
+    and V is the derivative of that interpolant (error O(h^4) in X, O(h^3) in V). A section time that
+    coincides with a sample returns the sample itself. The samples need not be uniform but must be
+    strictly increasing.
+
+    Returns an array of shape (n, 2): columns X, V, one row per section crossing, in time order.
+    """
+    tau = np.asarray(tau, dtype=float)
+    X = np.asarray(X, dtype=float)
+    V = np.asarray(V, dtype=float)
+    if not (tau.ndim == X.ndim == V.ndim == 1 and tau.size == X.size == V.size):
+        raise ValueError("poincare_section: tau, X, V must be 1-D arrays of one length, got "
+                         f"{tau.shape}, {X.shape}, {V.shape}")
+    if tau.size < 2:
+        return np.empty((0, 2))
+    if not np.all(np.diff(tau) > 0):
+        raise ValueError("poincare_section: tau must be strictly increasing")
+    Omega = float(Omega)
+    if not (Omega > 0 and math.isfinite(Omega)):
+        raise ValueError(f"poincare_section: Omega={Omega!r} must be positive and finite")
+    n0 = math.ceil((tau[0] * Omega - phase) / (2 * np.pi) - 1e-9)
+    n1 = math.floor((tau[-1] * Omega - phase) / (2 * np.pi) + 1e-9)
+    if n1 < n0:
+        return np.empty((0, 2))
+    tn = (2 * np.pi * np.arange(n0, n1 + 1) + phase) / Omega
+    tn = np.clip(tn, tau[0], tau[-1])                  # times within 1e-9 period of an end round onto it
+    k = np.searchsorted(tau, tn, side="right") - 1
+    k = np.clip(k, 0, tau.size - 2)
+    h = tau[k + 1] - tau[k]
+    t = (tn - tau[k]) / h
+    t2, t3 = t * t, t * t * t
+    h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+    x = h00 * X[k] + h * h10 * V[k] + h01 * X[k + 1] + h * h11 * V[k + 1]
+    d00, d10, d01, d11 = 6 * t2 - 6 * t, 3 * t2 - 4 * t + 1, -6 * t2 + 6 * t, 3 * t2 - 2 * t
+    v = (d00 * X[k] + d01 * X[k + 1]) / h + d10 * V[k] + d11 * V[k + 1]
+    return np.column_stack([x, v])
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Spectrum
+# ---------------------------------------------------------------------------------------------------------
+def _window(name, n):
+    if name is None or name in ("boxcar", "rect", "rectangular", "none"):
+        return np.ones(n)
+    if name in ("hann", "hanning"):
+        # periodic Hann (DFT-even): an on-bin sine leaks exactly 1/2 into each neighbour bin, 0 beyond
+        return 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(n) / n)
+    from scipy.signal import get_window
+    return get_window(name, n, fftbins=True)
+
+
+def spectrum(tau, X, Omega, window="hann", remove_mean=True):
+    """One-sided amplitude spectrum of a uniformly sampled response, frequencies in multiples of Omega.
+
+    Returns ``(freq, amplitude)``: ``freq[k] = k/P`` in multiples of the excitation frequency Omega, P the
+    number of whole excitation periods used, and ``amplitude`` normalised by the window's coherent gain,
+    ``A_k = c_k |DFT(w*x)_k| / sum(w)`` with c_k = 2 (c_0 = 1 and c at Nyquist = 1), so a sine of
+    amplitude A whose frequency falls on a bin shows a peak of height A (window "hann" = periodic Hann,
+    "boxcar"/None = none, other names go to ``scipy.signal.get_window``).
+
+    The samples must be uniform in tau. Only the largest whole number of excitation periods (from the
+    start) is used, so that every harmonic and sub-harmonic of Omega with denominator dividing P lies on a
+    bin; the exact (leakage-free) case is an integer number of samples per period, as ``Response``
+    provides. ``remove_mean`` subtracts the mean before windowing (the static deflection otherwise leaks
+    into the lowest bins through the window).
+
+    Length needed: the bin width is Omega/P, so a sub-harmonic Omega/8 (period-8 motion) needs P >= 8 and
+    P a multiple of 8 to sit on a bin; the Hann main lobe spans +-2 bins, so neighbouring components
+    Omega/8 apart are cleanly separated only from P >= 16. Use P >= 64 (recommended) for bifurcation
+    spectra and chaos (broadband spectra, transient leftovers average out).
+    """
+    tau = np.asarray(tau, dtype=float)
+    x = np.asarray(X, dtype=float)
+    if tau.ndim != 1 or x.shape != tau.shape:
+        raise ValueError(f"spectrum: tau and X must be 1-D of one length, got {tau.shape}, {x.shape}")
+    if tau.size < 4:
+        raise ValueError("spectrum: need at least 4 samples")
+    dt = (tau[-1] - tau[0]) / (tau.size - 1)
+    if not (dt > 0) or not np.allclose(np.diff(tau), dt, rtol=1e-6, atol=1e-12 * max(1.0, abs(tau[-1]))):
+        raise ValueError("spectrum: tau must be uniformly spaced and increasing")
+    Omega = float(Omega)
+    if not (Omega > 0 and math.isfinite(Omega)):
+        raise ValueError(f"spectrum: Omega={Omega!r} must be positive and finite")
+    T = 2 * np.pi / Omega
+    spp = T / dt                                       # samples per excitation period (may be fractional)
+    P = int(math.floor(tau.size / spp + 1e-9))
+    if P < 1:
+        raise ValueError(f"spectrum: the series spans {tau.size * dt / T:.3g} excitation periods, need >= 1")
+    n = int(round(P * spp))
+    n = min(n, tau.size)
+    x = x[:n]
+    if not np.all(np.isfinite(x)):
+        raise ValueError("spectrum: X contains non-finite values")
+    if remove_mean:
+        x = x - x.mean()
+    w = _window(window, n)
+    amp = np.abs(np.fft.rfft(w * x)) / w.sum()
+    amp[1:] *= 2.0
+    if n % 2 == 0:
+        amp[-1] /= 2.0                                  # Nyquist bin has no mirror image
+    span = n * dt / T                                  # periods actually used (= P up to rounding)
+    freq = np.arange(amp.size) / (P if abs(span - P) < 1e-6 * P else span)
+    return freq, amp
+
+
+def spectrum_3d(tau, X=None, Omega=None, param_values=None, window="hann", remove_mean=True, fmax=None,
+                param=None):
+    """Spectra of a stack of time series, for a 3-D (waterfall) spectrum over a swept parameter.
+
+    Either arrays: ``tau`` (n_samples,) shared or (n_param, n_samples), ``X`` (n_param, n_samples),
+    ``Omega`` scalar or (n_param,), ``param_values`` (n_param,) (default 0..n_param-1); or an
+    ``xarray.Dataset`` as first argument: a ``sweeps.sweep(..., keep="series")`` result (``X_series``
+    over (param, t) with the mesh-phase coordinate ``u``) or any Dataset with ``X`` and ``tau``, ``Omega``
+    read as a variable/coordinate (when swept) or attribute; ``param`` names the parameter dimension
+    (default: the first dimension of ``X``), whose coordinate gives ``param_values``.
+
+    Each row goes through ``spectrum``. Frequencies are in multiples of each row's own Omega; rows whose
+    frequency grid differs from the first row's (another number of periods) are linearly interpolated onto
+    it. Rows with non-finite samples (diverged) give NaN amplitudes. ``fmax`` (multiples of Omega) cuts
+    the frequency axis.
+
+    Returns ``(param_values, freqs, amplitude)`` with amplitude of shape (n_param, n_freq).
+    """
+    if X is None and hasattr(tau, "data_vars"):
+        ds = tau
+        Xda = ds["X_series"] if "X_series" in ds.variables else ds["X"]
+        dim = param or Xda.dims[0]
+        X = Xda.transpose(dim, ...).values
+        if "Omega" in ds.variables:
+            Om = ds["Omega"]
+            Omega = Om.transpose(dim, ...).values if dim in Om.dims else float(Om.values)
+        else:
+            Omega = ds.attrs["Omega"]
+        if "tau" in ds.variables:
+            tau = ds["tau"]
+            tau = tau.transpose(dim, ...).values if dim in tau.dims else tau.values
+        else:                                          # sweep datasets: mesh phase u of each sample
+            u = np.asarray(ds["u"].values, dtype=float)
+            tau = 2 * np.pi * u[None, :] / np.broadcast_to(np.asarray(Omega, float), (X.shape[0],))[:, None]
+        if param_values is None:
+            param_values = ds[dim].values if dim in ds.coords else np.arange(X.shape[0])
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    n_param = X.shape[0]
+    tau = np.asarray(tau, dtype=float)
+    if tau.ndim == 1:
+        tau = np.broadcast_to(tau, X.shape)
+    Omega = np.broadcast_to(np.asarray(Omega, dtype=float), (n_param,))
+    param_values = np.arange(n_param) if param_values is None else np.asarray(param_values)
+    if param_values.shape != (n_param,):
+        raise ValueError(f"spectrum_3d: param_values has shape {param_values.shape}, expected ({n_param},)")
+    freqs, rows, bad = None, [], []
+    for i in range(n_param):
+        if not np.all(np.isfinite(X[i])):              # diverged row: NaN amplitudes, filled in below
+            bad.append(i)
+            rows.append(None)
+            continue
+        f, a = spectrum(tau[i], X[i], Omega[i], window=window, remove_mean=remove_mean)
+        if freqs is None:
+            freqs = f
+        elif f.shape != freqs.shape or not np.allclose(f, freqs):
+            a = np.interp(freqs, f, a, right=0.0)
+        rows.append(a)
+    if freqs is None:
+        raise ValueError("spectrum_3d: every row has non-finite values")
+    rows = [np.full(freqs.size, np.nan) if r is None else r for r in rows]
+    amp = np.vstack(rows)
+    if fmax is not None:
+        keep = freqs <= fmax + 1e-12
+        freqs, amp = freqs[keep], amp[:, keep]
+    return param_values, freqs, amp
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Impact state
+# ---------------------------------------------------------------------------------------------------------
+def _backlash_of(params):
+    for name in ("b", "backlash"):
+        if hasattr(params, name):
+            return float(getattr(params, name))
+    raise AttributeError("impact_state: cannot find the backlash b on response.params; pass b=")
+
+
+def impact_state(x_min, x_max=None, b=None):
+    """Impact state from the extremes of X over the recorded motion: "none", "single-sided", "double-sided".
+
+    Paper, Sec. 2.1 after eq. (3), with f(X) of eq. (16) (X - b for X > b, 0 for |X| <= b, X + b for
+    X < -b) and the dynamic load F_k = (...) f(X) of eq. (18):
+      * "none" (state I): x_min > b or x_max < -b. X never enters the backlash zone, f(X) never vanishes,
+        the teeth never separate (F_k never zero).
+      * "double-sided" (state III): x_min < -b and x_max > b. X passes through the whole zone, F_k
+        changes sign: back-side (opposite flank) contact.
+      * "single-sided" (state II): otherwise. |X| <= b at some time so f(X) (hence F_k) is exactly zero
+        there, but X never passes beyond the opposite edge, so F_k never takes the opposite sign.
+        Boundary cases follow from f: x_min == b exactly touches the zone (f = 0) -> single-sided;
+        x_min == -b with x_max > b reaches f = 0 but not f < 0 -> single-sided. The degenerate case of a
+        motion that stays inside the zone (-b <= x_min <= x_max <= b, never in contact) is also reported
+        as single-sided (F_k = 0, never negative).
+
+    Decide from the integrator's own extremes (``Response.x_min``/``x_max``, which include located
+    backlash crossings), never from a tolerance on sampled F_k. Call as ``impact_state(x_min, x_max, b)``
+    or ``impact_state(response)`` (b from ``response.params.b`` unless given). Arrays broadcast and give an
+    array of strings. Non-finite extremes raise ValueError.
+    """
+    if x_max is None:
+        resp = x_min
+        if not (hasattr(resp, "x_min") and hasattr(resp, "x_max")):
+            raise TypeError("impact_state: pass (x_min, x_max, b) or an object with x_min, x_max, params")
+        x_min, x_max = resp.x_min, resp.x_max
+        if b is None:
+            b = _backlash_of(resp.params)
+    if b is None:
+        raise TypeError("impact_state: b (half backlash, dimensionless) is required")
+    lo, hi, bb = np.broadcast_arrays(np.asarray(x_min, float), np.asarray(x_max, float), np.asarray(b, float))
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(np.isfinite(bb))):
+        raise ValueError("impact_state: x_min, x_max and b must be finite (a diverged response has no state)")
+    if np.any(bb < 0):
+        raise ValueError("impact_state: b must be >= 0")
+    codes = _impact_codes(lo, hi, bb)
+    if codes.ndim == 0:
+        return IMPACT_STATES[int(codes)]
+    return np.asarray(IMPACT_STATES, dtype=object)[codes]
+
+
+def _impact_codes(lo, hi, b):
+    """0 none, 1 single-sided, 2 double-sided (vectorised, finite inputs)."""
+    none = (lo > b) | (hi < -b)
+    double = (lo < -b) & (hi > b)
+    return np.where(none, 0, np.where(double, 2, 1))
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Period detection
+# ---------------------------------------------------------------------------------------------------------
+def detect_period(poincare_X_V, max_period=MAX_PERIOD, rtol=PERIOD_RTOL, atol=0.0):
+    """Smallest period p (in excitation periods) of a sequence of Poincare points, or None.
+
+    ``poincare_X_V`` has shape (n, 2) (X, V) or (n,) (X only). p is the smallest integer 1 <= p <=
+    min(max_period, n // 2) such that every pair of points i, i+p (i = 0..n-p-1) agrees component by
+    component within
+        tol_j = atol + rtol * max(1, spread_j),   spread_j = max - min of column j over all n points,
+    i.e. a relative tolerance scaled by the orbit size (with an absolute floor rtol for orbits smaller
+    than 1). Every point must have its repeat, so p needs n >= 2p points: detecting period 64 needs at
+    least 128 points, and more points make a false period less likely (use >= 4*max_period when
+    possible). Non-finite points give None.
+    """
+    P = np.asarray(poincare_X_V, dtype=float)
+    if P.ndim == 1:
+        P = P[:, None]
+    if P.ndim != 2:
+        raise ValueError(f"detect_period: expected shape (n, 2) or (n,), got {P.shape}")
+    n = P.shape[0]
+    if n < 2 or not np.all(np.isfinite(P)):
+        return None
+    spread = P.max(axis=0) - P.min(axis=0)
+    tol = atol + rtol * np.maximum(1.0, spread)
+    for p in range(1, min(int(max_period), n // 2) + 1):
+        if np.all(np.abs(P[p:] - P[:-p]) <= tol):
+            return p
+    return None
+
+
+# ---------------------------------------------------------------------------------------------------------
+# 0-1 test for chaos
+# ---------------------------------------------------------------------------------------------------------
+def zero_one_test(poincare_X, n_c=100, seed=ZERO_ONE_SEED, ncut=None):
+    """Gottwald-Melbourne 0-1 test for chaos, correlation method: K ~ 0 regular, K ~ 1 chaotic.
+
+    Gottwald & Melbourne, "On the implementation of the 0-1 test for chaos", SIAM J. Appl. Dyn. Syst.
+    8 (2009) 129-145. For an observable phi(j), j = 1..N (here the Poincare X values; a 2-D input uses
+    column 0) and c in (pi/5, 4*pi/5):
+        p_c(n) = sum_{j<=n} phi(j) cos(j c),   q_c(n) = sum_{j<=n} phi(j) sin(j c),
+        M_c(n) = mean_j [(p_c(j+n) - p_c(j))^2 + (q_c(j+n) - q_c(j))^2],  n = 1..ncut (ncut = N/10),
+        D_c(n) = M_c(n) - (E phi)^2 (1 - cos n c)/(1 - cos c)     (oscillatory term removed),
+        K_c = corr(n, D_c(n)),   K = median over n_c values of c.
+    The c values are drawn from ``numpy.random.default_rng(seed)`` with a fixed default seed, so K is
+    reproducible. The median discards the few c resonant with a periodic orbit (c = 2 pi k/p).
+
+    A constant series (period 1, spread <= 1e-9 * max(1, |mean|)) gives K = 0: there the test would only
+    see round-off noise, which it would score as chaotic. Needs some hundreds of points at least; a
+    period-p orbit looks random until N >> p (measured: K < 0.2 for p = 8 needs N >~ 300, for p = 16
+    N >~ 1000; period 64 in 128 points gives K ~ 1), so use it on non-periodic points (``classify`` does)
+    and never instead of ``detect_period``. Chaotic maps (logistic r = 4, Henon) give K > 0.99 from
+    N = 100. Fewer than 20 points raise ValueError.
+    """
+    phi = np.asarray(poincare_X, dtype=float)
+    if phi.ndim == 2:
+        phi = phi[:, 0]
+    phi = phi.ravel()
+    N = phi.size
+    if N < 20:
+        raise ValueError(f"zero_one_test: need at least 20 points, got {N}")
+    if not np.all(np.isfinite(phi)):
+        raise ValueError("zero_one_test: non-finite values")
+    if np.ptp(phi) <= 1e-9 * max(1.0, abs(phi.mean())):
+        return 0.0
+    ncut = max(2, N // 10) if ncut is None else int(ncut)
+    rng = np.random.default_rng(seed)
+    c = rng.uniform(np.pi / 5, 4 * np.pi / 5, size=n_c)
+    j = np.arange(1, N + 1)
+    jc = np.outer(c, j)
+    p = np.cumsum(phi * np.cos(jc), axis=1)
+    q = np.cumsum(phi * np.sin(jc), axis=1)
+    n = np.arange(1, ncut + 1)
+    M = np.empty((n_c, ncut))
+    for i, nn in enumerate(n):
+        dp = p[:, nn:] - p[:, :-nn]
+        dq = q[:, nn:] - q[:, :-nn]
+        M[:, i] = np.mean(dp * dp + dq * dq, axis=1)
+    Vosc = phi.mean() ** 2 * (1 - np.cos(np.outer(c, n))) / (1 - np.cos(c))[:, None]
+    D = M - Vosc
+    xi = n - n.mean()
+    Dc = D - D.mean(axis=1, keepdims=True)
+    den = np.sqrt(np.sum(xi * xi) * np.sum(Dc * Dc, axis=1))
+    Kc = np.where(den > 0, (Dc @ xi) / np.where(den > 0, den, 1.0), 0.0)
+    return float(np.median(Kc))
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Classification
+# ---------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Motion:
+    """Motion state of one response.
+
+    kind: "periodic" | "quasi-periodic" | "chaotic" | "diverged"; period: smallest Poincare period (int)
+    or None; impact: "none" | "single-sided" | "double-sided" (None when diverged); lle: largest Lyapunov
+    exponent per unit tau (nan if unknown); Fk_min, Fk_max: extremes of the dynamic load (eq. 18);
+    K01: 0-1 test value (nan when not computed: it is computed only when no period was found).
+    ``label``: "P5", "chaos", "quasi-periodic", "diverged".
+    """
+    kind: str
+    period: int | None = None
+    impact: str | None = None
+    lle: float = math.nan
+    Fk_min: float = math.nan
+    Fk_max: float = math.nan
+    K01: float = math.nan
+
+    def __post_init__(self):
+        if self.kind not in MOTION_KINDS:
+            raise ValueError(f"Motion.kind={self.kind!r} must be one of {MOTION_KINDS}")
+        if self.impact is not None and self.impact not in IMPACT_STATES:
+            raise ValueError(f"Motion.impact={self.impact!r} must be one of {IMPACT_STATES} or None")
+        if self.kind == "periodic" and not (isinstance(self.period, (int, np.integer)) and self.period >= 1):
+            raise ValueError(f"Motion: a periodic motion needs a period >= 1, got {self.period!r}")
+
+    @property
+    def label(self) -> str:
+        if self.kind == "periodic":
+            return f"P{int(self.period)}"
+        if self.kind == "chaotic":
+            return "chaos"
+        return self.kind
+
+
+def _decide(points, lle, lle_threshold, period_rtol, max_period):
+    """(kind, period, K01) from Poincare points and an LLE (nan = unknown). Shared by classify/sweep_labels."""
+    pts = np.asarray(points, dtype=float)
+    pts = pts[np.all(np.isfinite(pts.reshape(pts.shape[0], -1)), axis=1)] if pts.size else pts
+    period = detect_period(pts, max_period=max_period, rtol=period_rtol) if len(pts) >= 2 else None
+    lle = float(lle) if lle is not None else math.nan
+    if period is None and math.isfinite(lle) and lle < -lle_threshold and len(pts) >= 4:
+        period = detect_period(pts[len(pts) // 2:], max_period=max_period, rtol=max(period_rtol,
+                                                                                      PERIOD_RTOL_LOOSE))
+    K = math.nan
+    if period is None and len(pts) >= 20:
+        K = zero_one_test(pts)
+    if math.isfinite(lle):
+        if lle > lle_threshold:
+            return "chaotic", period, K
+        if period is not None:
+            return "periodic", period, K
+        return "quasi-periodic", None, K
+    # no LLE: the Poincare period decides, the 0-1 test splits the rest
+    if period is not None:
+        return "periodic", period, K
+    if math.isfinite(K) and K > K01_CHAOS_THRESHOLD:
+        return "chaotic", None, K
+    return "quasi-periodic", None, K
+
+
+def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
+             max_period=MAX_PERIOD):
+    """Classify a ``Response`` into a ``Motion``.
+
+    * ``response.status != 0`` -> "diverged" (no period, no impact state).
+    * period = ``detect_period(response.poincare, max_period, rtol=period_rtol)``.
+    * lle: the argument, else ``gearlib.integrate.largest_lyapunov(response.params,
+      x0=response.final_state[0], v0=response.final_state[1])`` (imported here, lazily), per unit tau.
+    * periodic if a period is found and lle < lle_threshold; if none is found but lle < -lle_threshold (a
+      negative exponent proves a periodic attractor), a second try with rtol = PERIOD_RTOL_LOOSE on the
+      last half of the points catches a transient that is still converging;
+      chaotic if lle > lle_threshold (``Motion.period`` then keeps any period found, e.g. an unstable
+      orbit not yet left, for the record); quasi-periodic otherwise (no period, lle <= threshold: a torus
+      has lle = 0). Pass lle=float('nan') to skip the exponent: the period decides, then the 0-1 test
+      (K01 > K01_CHAOS_THRESHOLD -> chaotic).
+    * impact from ``impact_state(response)`` (integrator extremes x_min, x_max and params.b).
+    """
+    Fk_min = float(getattr(response, "Fk_min", math.nan))
+    Fk_max = float(getattr(response, "Fk_max", math.nan))
+    if int(response.status) != 0:
+        return Motion("diverged", None, None, math.nan if lle is None else float(lle), Fk_min, Fk_max)
+    if lle is None:
+        from gearlib.integrate import largest_lyapunov
+        lle = float(largest_lyapunov(response.params, x0=response.final_state[0], v0=response.final_state[1]))
+    kind, period, K = _decide(response.poincare, lle, lle_threshold, period_rtol, max_period)
+    impact = impact_state(response)
+    return Motion(kind, period, impact, float(lle), Fk_min, Fk_max, K)
+
+
+def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
+                 param=None):
+    """Period, label, kind and impact state for every parameter value of a sweep ``xarray.Dataset``.
+
+    ``ds`` has variables ``poincare_X``, ``poincare_V`` (dims (param, sample)), ``x_min``, ``x_max``,
+    ``status`` (dim param), and the half backlash as a variable/coordinate ``b`` (when b is swept) or
+    ``ds.attrs['b']``. ``param`` names the parameter dimension (default: the first dim of ``poincare_X``).
+    A variable ``lle`` (dim param), if present, is used as in ``classify``; without it the period decides
+    and the 0-1 test (K01 > K01_CHAOS_THRESHOLD) splits the non-periodic rows into chaos/quasi-periodic.
+
+    Returns an ``xarray.Dataset`` on the same parameter coordinate with ``period`` (int, 0 = none found),
+    ``label`` ("P2", "chaos", ...), ``kind``, ``impact`` ("n/a" for diverged rows) and ``K01``.
+    """
+    import xarray as xr
+
+    PX = ds["poincare_X"]
+    dim = param or PX.dims[0]
+    X = PX.transpose(dim, ...).values
+    V = ds["poincare_V"].transpose(dim, ...).values
+    n = X.shape[0]
+
+    def per_param(name):
+        da = ds[name]
+        return np.broadcast_to(da.transpose(dim, ...).values if dim in da.dims else da.values, (n,))
+
+    status = per_param("status")
+    x_min, x_max = per_param("x_min"), per_param("x_max")
+    if "b" in ds.variables:
+        b = per_param("b")
+    elif "b" in ds.attrs:
+        b = np.full(n, float(ds.attrs["b"]))
+    else:
+        raise KeyError("sweep_labels: the dataset has neither a variable 'b' nor attrs['b']")
+    lle = per_param("lle") if "lle" in ds.variables else np.full(n, math.nan)
+
+    period = np.zeros(n, dtype=int)
+    label = np.empty(n, dtype=object)
+    kind = np.empty(n, dtype=object)
+    impact = np.empty(n, dtype=object)
+    K01 = np.full(n, math.nan)
+    for i in range(n):
+        if int(status[i]) != 0:
+            kind[i], label[i], impact[i] = "diverged", "diverged", "n/a"
+            continue
+        pts = np.column_stack([X[i], V[i]])
+        k, p, K = _decide(pts, lle[i], lle_threshold, period_rtol, max_period)
+        m = Motion(k, p, None, float(lle[i]), K01=K)
+        kind[i], label[i], period[i], K01[i] = k, m.label, (p if k == "periodic" else 0), K
+        impact[i] = (impact_state(x_min[i], x_max[i], b[i])
+                     if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
+    coords = {dim: ds[dim].values} if dim in ds.coords else {}
+    return xr.Dataset(
+        {"period": (dim, period), "label": (dim, label.astype(str)), "kind": (dim, kind.astype(str)),
+         "impact": (dim, impact.astype(str)), "K01": (dim, K01)},
+        coords=coords,
+        attrs={"lle_threshold": lle_threshold, "period_rtol": period_rtol, "max_period": max_period,
+               "K01_threshold": K01_CHAOS_THRESHOLD},
+    )

@@ -1,0 +1,346 @@
+"""Integration of eq. (17): ``simulate`` (reference scipy ``solve_ivp`` or the fast compiled RK4 kernel),
+the ``Response`` result, and the largest Lyapunov exponent.
+
+Solver settings are named module constants; results carry a status and a message like scipy's
+``OdeResult`` instead of raising.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from numpy.polynomial import chebyshev as _cheb
+from scipy.integrate import solve_ivp
+
+from . import kernels as _k
+from .model import Params, coefficients, dynamic_load
+
+__all__ = ["simulate", "Response", "largest_lyapunov", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL",
+           "STEPS_PER_PERIOD", "SAMPLES_PER_PERIOD", "TRANSIENT", "PERIODS", "step_tables"]
+
+METHODS = ("reference", "fast")
+#: Reference integrator: scipy solve_ivp method and tolerances.
+REF_METHOD = "DOP853"
+REF_RTOL = 1e-10
+REF_ATOL = 1e-12
+#: Fast kernel: RK4 steps per mesh period (split among the smooth segments).
+STEPS_PER_PERIOD = 256
+#: Uniform output samples per mesh period in a Response.
+SAMPLES_PER_PERIOD = 64
+#: Default transient and recorded mesh periods.
+TRANSIENT = 500
+PERIODS = 200
+#: Lyapunov defaults: transient and averaging periods.
+LLE_TRANSIENT = 200
+LLE_PERIODS = 600
+#: Degree of the per-segment Chebyshev representation of K(u), D(u) used by the reference RHS.
+REF_CHEB_DEGREE = 40
+
+STATUS_MESSAGES = {0: "The integration finished successfully.",
+                   1: "The trajectory diverged (|X| or |X'| exceeded the divergence limit); "
+                      "the recorded data stop there.",
+                   -1: "The reference solver failed."}
+
+
+@dataclass
+class Response:
+    """The result of ``simulate``: uniform samples over the recorded periods, the Poincare points (X, X'
+    once per mesh period, first row at the end of the transient), the extremes over the integrator's own
+    steps (for impact states), a status (0 ok, 1 diverged, -1 solver failure) and a message."""
+
+    tau: np.ndarray
+    X: np.ndarray
+    V: np.ndarray
+    Fk: np.ndarray
+    poincare: np.ndarray
+    x_min: float
+    x_max: float
+    Fk_min: float
+    Fk_max: float
+    status: int
+    message: str
+    params: Params
+    method: str
+    transient: int
+    periods: int
+    samples_per_period: int
+    final_state: tuple
+    info: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return self.status == 0
+
+    @property
+    def u(self) -> np.ndarray:
+        """Mesh phase of each sample (mesh periods)."""
+        return self.tau * self.params.Omega / (2 * np.pi)
+
+    def __repr__(self):
+        return (f"Response(method={self.method!r}, status={self.status}, n={self.tau.size}, "
+                f"x=[{self.x_min:.4g}, {self.x_max:.4g}], Fk=[{self.Fk_min:.4g}, {self.Fk_max:.4g}])")
+
+
+def _int_arg(name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise ValueError(f"{name}={value!r} is out of range, allowed: an integer in [{lo}, {hi}]")
+    return int(value)
+
+
+def _float_arg(name, value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r} is not a number") from None
+    if not math.isfinite(v) or abs(v) > _k.DIVERGENCE_LIMIT:
+        raise ValueError(f"{name}={value!r} is out of range, allowed range (-{_k.DIVERGENCE_LIMIT:g}, {_k.DIVERGENCE_LIMIT:g})")
+    return v
+
+
+# ----------------------------------------------------------------------------- tables for the kernel
+@lru_cache(maxsize=64)
+def _tables_cached(gear, stiffness, friction, damping, mu, steps_per_period):
+    grid = _k.phase_grid(gear.mesh_breakpoints, steps_per_period)
+    p = Params(gear=gear, stiffness=stiffness, friction=friction, damping=damping, mu=mu)
+    K, D, C, Sn = _k.coefficient_tables(lambda u: coefficients(p, u), grid)
+    for a in (grid, K, D, C, Sn):
+        a.setflags(write=False)
+    return grid, K, D, C, Sn
+
+
+def step_tables(params: Params, steps_per_period: int = STEPS_PER_PERIOD):
+    """step_tables(params, steps_per_period=256) -> (grid, K, D, C, Sn)
+
+    The phase-aligned step grid and the coefficient tables on it (``kernels.coefficient_tables``); shared
+    (cached) by every point with the same gear, models, mu and grid."""
+    return _tables_cached(params.gear, params.stiffness, params.friction, params.damping, params.mu,
+                          int(steps_per_period))
+
+
+def point_arrays(plist):
+    """Per-point parameter arrays (T, 2 zeta, Fm, Fa Omega^2 cos phi, Fa Omega^2 sin phi, b) for the kernels."""
+    Om = np.array([p.Omega for p in plist])
+    A = np.array([p.Fa for p in plist]) * Om**2
+    ph = np.array([p.phi for p in plist])
+    return (2 * np.pi / Om, 2 * np.array([p.zeta for p in plist]), np.array([p.Fm for p in plist]),
+            A * np.cos(ph), A * np.sin(ph), np.array([p.b for p in plist]))
+
+
+# ----------------------------------------------------------------------------- fast method
+def _fast(params, transient, periods, x0, v0, Q, S):
+    grid, K, D, C, Sn = step_tables(params, S)
+    T, z2, Fm, Ac, As, b = point_arrays([params])
+    sj, sth = _k.sample_positions(grid, Q)
+    pX = np.empty((1, periods))
+    pV = np.empty((1, periods))
+    ext = np.empty((1, 4))
+    st = np.empty(1, np.int64)
+    fin = np.empty((1, 2))
+    sX = np.full((1, periods * Q), np.nan)
+    sV = np.full((1, periods * Q), np.nan)
+    _k.run_points(np.array([x0]), np.array([v0]), T, z2, Fm, Ac, As, b, grid, K, D, C, Sn,
+                  transient, periods, sj, sth, periods, pX, pV, ext, st, fin, sX, sV, 8)
+    return (pX[0], pV[0], ext[0], int(st[0]), fin[0], sX[0], sV[0])
+
+
+# ----------------------------------------------------------------------------- reference method
+def _segment_fits(params, edges):
+    """Chebyshev fits of K(u), D(u) on each smooth segment (values at the ends taken inside the segment)."""
+    fits = []
+    n = REF_CHEB_DEGREE + 1
+    for ua, ub in zip(edges[:-1], edges[1:]):
+        xk = np.cos(np.pi * (np.arange(n) + 0.5) / n)  # Chebyshev nodes, all strictly inside (-1, 1)
+        u = 0.5 * (ua + ub) + 0.5 * (ub - ua) * xk
+        K, D = coefficients(params, u)
+        fits.append((ua, ub, _cheb.chebfit(xk, K, REF_CHEB_DEGREE), _cheb.chebfit(xk, D, REF_CHEB_DEGREE)))
+    return fits
+
+
+def _reference(params, transient, periods, x0, v0, Q, rtol, atol):
+    p = params
+    T = 2 * np.pi / p.Omega
+    edges = np.append(p.gear.mesh_breakpoints, 1.0)
+    fits = _segment_fits(p, edges)
+    b, z2, A, Om, ph, Fm = p.b, 2 * p.zeta, p.Fa * p.Omega**2, p.Omega, p.phi, p.Fm
+    region_f = {1: (lambda x: x - b), 0: (lambda x: 0.0), -1: (lambda x: x + b)}
+
+    def make_rhs(fit, per, r):
+        ua, ub, cK, cD = fit
+        fr = region_f[r]
+        t0 = (per + ua) * T
+        scale = 2.0 / ((ub - ua) * T)
+
+        def f(t, y):
+            xi = (t - t0) * scale - 1.0  # local Chebyshev coordinate of this segment
+            xi = min(1.0, max(-1.0, xi))
+            Kt = _cheb.chebval(xi, cK)
+            Dt = _cheb.chebval(xi, cD)
+            return (y[1], Fm + A * math.cos(Om * t + ph) - z2 * Dt * y[1] - Kt * fr(y[0]))
+        return f
+
+    def ev_factory(target, direction):
+        def ev(t, y):
+            return y[0] - target
+        ev.terminal = True
+        ev.direction = direction
+        return ev
+
+    events_for = {1: [ev_factory(b, -1)], -1: [ev_factory(-b, 1)], 0: [ev_factory(b, 1), ev_factory(-b, -1)]}
+    next_region = {1: [0], -1: [0], 0: [1, -1]}
+
+    y = np.array([x0, v0], dtype=float)
+    r = _k_region(y[0], y[1], b)
+    pts = np.empty((periods, 2))
+    tq = (np.arange(periods * Q) / Q + transient) * T
+    sX = np.full(tq.size, np.nan)
+    sV = np.full(tq.size, np.nan)
+    xmin, xmax = np.inf, -np.inf
+    status, nfev, ncross = 0, 0, 0
+    for per in range(transient + periods):
+        rec = per >= transient
+        if rec:
+            pts[per - transient] = y
+        for fit in fits:
+            ta, tb = (per + fit[0]) * T, (per + fit[1]) * T
+            t = ta
+            while t < tb:
+                sol = solve_ivp(make_rhs(fit, per, r), (t, tb), y, method=REF_METHOD, rtol=rtol, atol=atol,
+                                events=events_for[r], dense_output=rec)
+                nfev += sol.nfev
+                if sol.status == -1:
+                    status = -1
+                    break
+                t_end = sol.t[-1]
+                if rec:
+                    xmin = min(xmin, sol.y[0].min())
+                    xmax = max(xmax, sol.y[0].max())
+                    m = (tq >= t) & (tq < t_end) if t_end < tb else (tq >= t) & (tq < tb)
+                    if m.any():
+                        yy = sol.sol(tq[m])
+                        sX[m], sV[m] = yy[0], yy[1]
+                        xmin = min(xmin, yy[0].min())
+                        xmax = max(xmax, yy[0].max())
+                y = sol.y[:, -1].copy()
+                if sol.status == 1:  # crossed |X| = b: switch region and go on from the crossing
+                    k = next(i for i, te in enumerate(sol.t_events) if te.size)
+                    r = next_region[r][k]
+                    y = sol.y_events[k][0].copy()
+                    ncross += 1
+                    if rec:
+                        xmin, xmax = min(xmin, y[0]), max(xmax, y[0])
+                t = t_end
+            if status:
+                break
+        if status == 0 and not (np.all(np.isfinite(y)) and np.all(np.abs(y) < _k.DIVERGENCE_LIMIT)):
+            status = 1
+        if status:
+            if rec:
+                pts[per - transient:] = np.nan
+            break
+    return pts[:, 0], pts[:, 1], np.array([xmin, xmax]), status, y, sX, sV, {"nfev": nfev, "crossings": ncross}
+
+
+def _k_region(x, v, b):
+    """Region of the backlash function at (x, v); on a boundary the side the velocity points to."""
+    if x > b or (x == b and v > 0):
+        return 1
+    if x < -b or (x == -b and v < 0):
+        return -1
+    return 0
+
+
+# ----------------------------------------------------------------------------- public API
+def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS, method: str = "reference",
+             x0: float = 0.0, v0: float = 0.0, *, samples_per_period: int = SAMPLES_PER_PERIOD,
+             steps_per_period: int = STEPS_PER_PERIOD, rtol: float = REF_RTOL, atol: float = REF_ATOL) -> Response:
+    """simulate(params, transient=500, periods=200, method="reference", x0=0.0, v0=0.0, *,
+    samples_per_period=64, steps_per_period=256, rtol=1e-10, atol=1e-12) -> Response
+
+    Integrate eq. (17) from (X, X') = (x0, v0) at tau = 0 (mesh phase 0: engagement of pair 0) for
+    ``transient`` mesh periods, then record ``periods`` more.
+
+    ``method="reference"``: scipy ``solve_ivp`` (DOP853, rtol, atol) segment by segment between the mesh
+    breakpoints, each segment split further at the located backlash crossings |X| = b (terminal events), so
+    no solver step straddles a jump or a kink.  ``method="fast"``: the phase-aligned compiled RK4 kernel
+    with ``steps_per_period`` steps per mesh period (``gearlib.kernels``).
+    A diverging run returns status 1 and a message, with the data recorded up to the divergence.
+    """
+    if not isinstance(params, Params):
+        raise ValueError(f"params={params!r} must be a gearlib.Params")
+    transient = _int_arg("transient", transient, 0, 10**7)
+    periods = _int_arg("periods", periods, 1, 10**6)
+    Q = _int_arg("samples_per_period", samples_per_period, 4, 4096)
+    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
+    x0 = _float_arg("x0", x0)
+    v0 = _float_arg("v0", v0)
+    if method not in METHODS:
+        raise ValueError(f"method={method!r} is not a known method, allowed: {', '.join(METHODS)}")
+    if periods * Q > 5e7:
+        raise ValueError(f"periods*samples_per_period={periods * Q} is too large, allowed up to 5e7 samples")
+    info = {}
+    if method == "fast":
+        pX, pV, ext, status, fin, sX, sV = _fast(params, transient, periods, x0, v0, Q, S)
+        xmin, xmax, fkmin, fkmax = ext
+        info["steps_per_period"] = S
+    else:
+        if not (0 < rtol < 1 and 0 < atol < 1):
+            raise ValueError(f"rtol={rtol!r}, atol={atol!r} out of range, allowed (0, 1)")
+        pX, pV, ext, status, fin, sX, sV, info = _reference(params, transient, periods, x0, v0, Q, rtol, atol)
+        xmin, xmax = ext
+        fkmin = fkmax = np.nan
+        info.update(rtol=rtol, atol=atol)
+    T = 2 * np.pi / params.Omega
+    tau = (np.arange(periods * Q) / Q + transient) * T
+    good = np.isfinite(sX)
+    if status != 0:  # keep only what was recorded before the divergence
+        n_ok = int(np.argmin(good)) if not good.all() else good.size
+        tau, sX, sV = tau[:n_ok], sX[:n_ok], sV[:n_ok]
+        keep = np.isfinite(pX)
+        pX, pV = pX[keep], pV[keep]
+    Fk = dynamic_load(params, tau, sX) if tau.size else np.empty(0)
+    if method == "reference" and status == 0:
+        # load extremes: samples, plus zero when the dead zone was reached (f = 0 exactly there)
+        fkmin, fkmax = float(Fk.min()), float(Fk.max())
+        if xmin <= params.b and xmax >= -params.b:
+            fkmin, fkmax = min(fkmin, 0.0), max(fkmax, 0.0)
+    return Response(tau=tau, X=sX, V=sV, Fk=Fk, poincare=np.column_stack([pX, pV]), x_min=float(xmin),
+                    x_max=float(xmax), Fk_min=float(fkmin), Fk_max=float(fkmax), status=int(status),
+                    message=STATUS_MESSAGES[int(status)], params=params, method=method, transient=transient,
+                    periods=periods, samples_per_period=Q, final_state=(float(fin[0]), float(fin[1])), info=info)
+
+
+def largest_lyapunov(params: Params, x0: float = 0.0, v0: float = 0.0, transient: int = LLE_TRANSIENT,
+                     periods: int = LLE_PERIODS, steps_per_period: int = STEPS_PER_PERIOD) -> float:
+    """largest_lyapunov(params, x0=0.0, v0=0.0, transient=200, periods=600, steps_per_period=256) -> float
+
+    Largest Lyapunov exponent per unit dimensionless time tau, from the variational equations of the
+    piecewise-linear-in-X system integrated with the fast kernel (Benettin et al. 1980, renormalised
+    every mesh period; ``kernels.lyapunov_points``). NaN if the trajectory diverges.
+    """
+    transient = _int_arg("transient", transient, 0, 10**7)
+    periods = _int_arg("periods", periods, 1, 10**7)
+    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
+    x0 = _float_arg("x0", x0)
+    v0 = _float_arg("v0", v0)
+    return float(lyapunov_many([params], [x0], [v0], transient, periods, S)[0])
+
+
+def lyapunov_many(plist, x0, v0, transient=LLE_TRANSIENT, periods=LLE_PERIODS, steps_per_period=STEPS_PER_PERIOD):
+    """Largest Lyapunov exponents of many points (grouped by shared coefficient tables, parallel)."""
+    out = np.full(len(plist), np.nan)
+    x0 = np.asarray(x0, dtype=float)
+    v0 = np.asarray(v0, dtype=float)
+    groups = {}
+    for i, p in enumerate(plist):
+        groups.setdefault((p.gear, p.stiffness, p.friction, p.damping, p.mu), []).append(i)
+    for idx in groups.values():
+        grid, K, D, C, Sn = step_tables(plist[idx[0]], steps_per_period)
+        T, z2, Fm, Ac, As, b = point_arrays([plist[i] for i in idx])
+        lle = np.empty(len(idx))
+        st = np.empty(len(idx), np.int64)
+        _k.lyapunov_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
+                           grid, K, D, transient, periods, lle, st)
+        out[idx] = lle
+    return out

@@ -1,0 +1,246 @@
+"""The dimensionless equation of motion (paper eq. 17), its parameters, and the dynamic load (eq. 18).
+
+    X'' + 2 zeta D(tau) X' + K(tau) f(X) = Fm + Fa Omega^2 cos(Omega tau + phi)          (eq. 17)
+    K(tau) = sum_i eta_i(tau) k_i(tau) / k_m,      Fk = K(tau) f(X)                       (eq. 18)
+
+with f the backlash function of eq. (16), k_i the extending-period pair stiffnesses (``stiffness``), eta_i
+the friction factors of eq. (15) (``friction``) and D(tau) the damping multiplier, whose reading is chosen by
+``Params.damping`` (reading notes point 6; derivation in ``docs/model.md``):
+
+``"mean"``      D = (1/N) sum_i eta_i: zeta (eta_1 + eta_2) for N = 2, so 2 zeta X' at mu = 0, which is the
+                Kahraman & Singh (1991) model the paper says it reduces to. (default)
+``"paper"``     D = sum_i eta_i: eq. (17) as printed, 2 zeta (eta_1 + eta_2) X' (4 zeta X' at mu = 0).
+``"constant"``  D = 1: friction does not modulate the damping.
+
+The three things are kept apart: the parameters (``Params``, a frozen dataclass validated on creation),
+the pure right-hand side (``rhs``), and the solver settings (``gearlib.integrate``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import friction as _friction
+from . import stiffness as _stiffness
+from .geometry import GearPair, paper_gear
+
+__all__ = ["Params", "paper_params", "DAMPING_MODELS", "PAPER_LOADS", "backlash", "coefficients",
+           "forcing", "rhs", "dynamic_load", "phase_of"]
+
+DAMPING_MODELS = ("mean", "paper", "constant")
+
+#: The paper's load cases: only Fm/Fa is printed (0.5 light, 2 heavy). Fm = 0.1 is the scale the
+#: parameter identification (notebooks/01_validation.ipynb, docs/model.md) found best supported.
+PAPER_LOADS = {"light": {"Fm": 0.1, "Fa": 0.2}, "heavy": {"Fm": 0.1, "Fa": 0.05}}
+
+#: Limits used by validation (allowed ranges quoted in error messages).
+MU_MAX = 1.0
+OMEGA_MAX = 1e3
+
+
+def _num(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
+    """Validate one float field; ValueError names the field, the value and the allowed range."""
+    rng = f"{'(' if lo_open or lo is None else '['}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{')' if hi_open or hi is None else ']'}"
+    if isinstance(value, bool):
+        raise ValueError(f"{name}={value!r} is not a number, allowed range {rng}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r} is not a number, allowed range {rng}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name}={value!r} is not finite, allowed range {rng}")
+    if lo is not None and (v < lo or (lo_open and v == lo)):
+        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
+    if hi is not None and (v > hi or (hi_open and v == hi)):
+        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
+    return v
+
+
+@dataclass(frozen=True)
+class Params:
+    """Params(Omega=1.0, zeta=0.07, b=1.0, mu=0.07, Fm=0.1, Fa=0.2, phi=0.0, gear=paper_gear(),
+    stiffness="potential-energy", friction="paper", damping="mean", b_n=1e-5)
+
+    Dimensionless parameters of eq. (17): mesh frequency ratio Omega = omega/omega_n, damping ratio
+    zeta = c_m/(2 m_e omega_n), half backlash b = b_c/b_n, friction coefficient mu, mean load
+    Fm = F/(b_n m_e omega_n^2), excitation amplitude Fa = e_r/b_n and excitation phase phi [rad]; plus the
+    gear, the stiffness, friction and damping model names, and the nominal length b_n [m] used only for
+    conversion to physical units (``physical()``).  Use ``paper_params()`` for the paper's set-ups and
+    ``.replace(**changes)`` to vary them.  Invalid values raise ValueError naming the field, the value and
+    the allowed range.
+    """
+
+    Omega: float = 1.0
+    zeta: float = 0.07
+    b: float = 1.0
+    mu: float = 0.07
+    Fm: float = 0.1
+    Fa: float = 0.2
+    phi: float = 0.0
+    gear: GearPair = field(default_factory=paper_gear)
+    stiffness: str = "potential-energy"
+    friction: str = "paper"
+    damping: str = "mean"
+    b_n: float = 1e-5
+
+    def __post_init__(self):
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731  (frozen: normalise to float)
+        set_("Omega", _num("Omega", self.Omega, lo=0.0, hi=OMEGA_MAX, lo_open=True))
+        set_("zeta", _num("zeta", self.zeta, lo=0.0, hi=10.0))
+        set_("b", _num("b", self.b, lo=0.0, hi=1e6))
+        set_("mu", _num("mu", self.mu, lo=0.0, hi=MU_MAX))
+        set_("Fm", _num("Fm", self.Fm, lo=-1e6, hi=1e6))
+        set_("Fa", _num("Fa", self.Fa, lo=0.0, hi=1e6))
+        set_("phi", _num("phi", self.phi, lo=-1e3, hi=1e3))
+        set_("b_n", _num("b_n", self.b_n, lo=0.0, hi=1.0, lo_open=True))
+        if not isinstance(self.gear, GearPair):
+            raise ValueError(f"gear={self.gear!r} must be a gearlib.GearPair")
+        if self.stiffness not in _stiffness.STIFFNESS_MODELS:
+            raise ValueError(f"stiffness={self.stiffness!r} is not a known stiffness model, allowed: "
+                             f"{', '.join(_stiffness.STIFFNESS_MODELS)}")
+        if self.friction not in _friction.FRICTION_MODELS:
+            raise ValueError(f"friction={self.friction!r} is not a known friction model, allowed: "
+                             f"{', '.join(_friction.FRICTION_MODELS)}")
+        if self.damping not in DAMPING_MODELS:
+            raise ValueError(f"damping={self.damping!r} is not a known damping reading, allowed: "
+                             f"{', '.join(DAMPING_MODELS)}")
+        # eta_i must stay positive (a negative effective stiffness would be unphysical): the largest
+        # friction factor |m_e (l1/(m1 rb1) + l2/(m2 rb2))| over the path times mu must stay below 1.
+        g = self.gear
+        l1, l2 = g.arms(np.array([0.0, g.contact_ratio]))
+        arm = float(np.max(g.m_e * (l1 / (g.m1 * g.rb1) + l2 / (g.m2 * g.rb2))))
+        if self.mu * arm >= 1.0:
+            raise ValueError(f"mu={self.mu!r} is out of range for this gear, allowed range [0, {1.0 / arm:.3g}) "
+                             "(eta_i = 1 - mu*arm factor must stay positive)")
+
+    def replace(self, **changes) -> "Params":
+        """replace(**changes) -> Params: a copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict:
+        """Scalar fields (numbers and model names) as a flat dict; the gear as its summary."""
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "gear"}
+        d.update({f"gear_{k}": v for k, v in dataclasses.asdict(self.gear).items()})
+        return d
+
+    # ----------------------------------------------------------------- physical units
+    def physical(self) -> dict:
+        """physical() -> dict
+
+        The parameters in physical units: omega_n = sqrt(k_m/m_e) [rad/s], k_m [N/m], m_e [kg], b_n [m],
+        mesh frequency omega = Omega omega_n [rad/s], pinion speed [rpm] (omega = z1 * pinion angular speed,
+        paper Sec. 2.1: Tm = 2 pi/(z1 omega_1)), mean force F = Fm b_n k_m [N] (from Fm = F/(b_n m_e omega_n^2)),
+        pinion torque F r_b1 [N m], error amplitude e_r = Fa b_n [m], half backlash b_c = b b_n [m] and
+        mesh damping c_m = 2 zeta m_e omega_n [N s/m] (definitions under eq. 17).
+        """
+        g = self.gear
+        km = _stiffness.mean_mesh_stiffness(g)
+        me = g.m_e
+        wn = math.sqrt(km / me)
+        w = self.Omega * wn
+        F = self.Fm * self.b_n * km
+        return {
+            "k_m_N_per_m": km, "m_e_kg": me, "omega_n_rad_s": wn, "b_n_m": self.b_n,
+            "mesh_frequency_rad_s": w, "mesh_frequency_Hz": w / (2 * math.pi),
+            "pinion_rpm": w / g.z1 * 60.0 / (2 * math.pi),
+            "mean_force_N": F, "pinion_torque_Nm": F * g.rb1,
+            "error_amplitude_m": self.Fa * self.b_n, "half_backlash_m": self.b * self.b_n,
+            "damping_N_s_per_m": 2 * self.zeta * me * wn,
+        }
+
+    @classmethod
+    def from_physical(cls, rpm, torque_Nm, backlash_um, error_um=2.0, *, zeta=0.07, mu=0.07,
+                      gear=None, b_n_um=10.0, **kwargs) -> "Params":
+        """Params.from_physical(rpm, torque_Nm, backlash_um, error_um=2.0, *, zeta=0.07, mu=0.07,
+        gear=None, b_n_um=10.0, **kwargs) -> Params
+
+        Build dimensionless parameters from pinion speed [rpm], pinion torque [N m], total backlash
+        2 b_c [um] and transmission-error amplitude e_r [um], with nominal length b_n [um]. Inverse of
+        ``physical()``.
+        """
+        gear = paper_gear() if gear is None else gear
+        _num("rpm", rpm, lo=0.0, lo_open=True)
+        _num("torque_Nm", torque_Nm)
+        _num("backlash_um", backlash_um, lo=0.0)
+        _num("error_um", error_um, lo=0.0)
+        _num("b_n_um", b_n_um, lo=0.0, lo_open=True)
+        km = _stiffness.mean_mesh_stiffness(gear)
+        wn = math.sqrt(km / gear.m_e)
+        bn = b_n_um * 1e-6
+        w = gear.z1 * rpm * 2 * math.pi / 60.0
+        F = torque_Nm / gear.rb1
+        return cls(Omega=w / wn, zeta=zeta, b=0.5 * backlash_um * 1e-6 / bn, mu=mu, Fm=F / (bn * km),
+                   Fa=error_um * 1e-6 / bn, gear=gear, b_n=bn, **kwargs)
+
+
+def paper_params(load: str = "light", **changes) -> Params:
+    """paper_params(load="light", **changes) -> Params
+
+    The paper's set-up (Sec. 3.2): mu = 0.07, zeta = 0.07, b = 1, Omega = 1, Table 1 gear, with
+    Fm/Fa = 0.5 (light) or 2 (heavy). Only the ratio is printed; Fm = 0.1 (Fa = 0.2 light, 0.05 heavy) is the
+    scale the parameter identification supports (``docs/model.md``). ``changes`` are applied with
+    ``Params.replace``.
+    """
+    if load not in PAPER_LOADS:
+        raise ValueError(f"load={load!r} is not a paper load case, allowed: {', '.join(PAPER_LOADS)}")
+    return Params(Omega=1.0, zeta=0.07, b=1.0, mu=0.07, **PAPER_LOADS[load]).replace(**changes)
+
+
+# --------------------------------------------------------------------------- the equation of motion
+def backlash(X, b):
+    """backlash(X, b) -> f(X): dead zone of half-width b (paper eq. 16)."""
+    X = np.asarray(X, dtype=float)
+    return np.where(X > b, X - b, np.where(X < -b, X + b, 0.0))
+
+
+def phase_of(tau, Omega):
+    """Mesh phase u = Omega tau / (2 pi) in mesh periods (u = 0 at the engagement of pair 0)."""
+    return np.asarray(tau, dtype=float) * Omega / (2 * np.pi)
+
+
+def coefficients(params: Params, u):
+    """coefficients(params, u) -> (K, D)
+
+    K(u) = sum_i eta_i k_i/k_m (stiffness term of eq. 17 and the load of eq. 18) and the damping
+    multiplier D(u) (damping term 2 zeta D X', reading chosen by ``params.damping``) at mesh phases ``u``.
+    Coefficients jump at the mesh breakpoints (``gear.mesh_breakpoints``); at a breakpoint the value after
+    the jump is returned.
+    """
+    g = params.gear
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    k = _stiffness.pair_stiffness(g, params.stiffness, u)
+    eta = _friction.eta(g, params.mu, u, params.friction)
+    K = np.sum(eta * k, axis=0)
+    if params.damping == "paper":
+        D = np.sum(eta, axis=0)
+    elif params.damping == "mean":
+        D = np.sum(eta, axis=0) / g.n_pairs
+    else:
+        D = np.ones_like(K)
+    return K, D
+
+
+def forcing(params: Params, tau):
+    """forcing(params, tau) -> Fm + Fa Omega^2 cos(Omega tau + phi) (right-hand side of eq. 17; the
+    static-transmission-error term -e''(t) with the paper's cosine, reading notes point 7)."""
+    p = params
+    return p.Fm + p.Fa * p.Omega**2 * np.cos(p.Omega * np.asarray(tau, dtype=float) + p.phi)
+
+
+def rhs(tau, y, params: Params):
+    """rhs(tau, y, params) -> dy/dtau for y = (X, X'): the pure right-hand side of eq. (17)."""
+    X, V = y[0], y[1]
+    K, D = coefficients(params, phase_of(tau, params.Omega))
+    a = forcing(params, tau) - 2.0 * params.zeta * D * V - K * backlash(X, params.b)
+    if np.ndim(X) == 0 and np.ndim(tau) == 0:
+        return np.array([V, float(a[0])])
+    return np.vstack([np.broadcast_to(V, a.shape), a])
+
+
+def dynamic_load(params: Params, tau, X):
+    """dynamic_load(params, tau, X) -> Fk = (1/k_m)[sum_i eta_i k_i] f(X)  (paper eq. 18)."""
+    K, _ = coefficients(params, phase_of(tau, params.Omega))
+    return K * backlash(X, params.b)

@@ -1,0 +1,396 @@
+"""gearlib.analysis on synthetic data only (no integrator)."""
+import ast
+import math
+import sys
+import types
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from gearlib import analysis as A
+from gearlib.analysis import (Motion, classify, detect_period, impact_state, poincare_section, spectrum,
+                              spectrum_3d, sweep_labels, zero_one_test)
+
+
+# ----------------------------------------------------------------------------------------- synthetic data
+def periodic_points(p, n, seed=0, noise=0.0):
+    """n Poincare points (X, V) of a period-p orbit (p distinct points), optional noise."""
+    rng = np.random.default_rng(seed)
+    base = rng.uniform(-2, 2, size=(p, 2))
+    pts = np.tile(base, (n // p + 1, 1))[:n]
+    return pts + noise * rng.standard_normal(pts.shape)
+
+
+def logistic(n, x0=0.3, skip=100):
+    x = np.empty(n + skip)
+    x[0] = x0
+    for i in range(1, x.size):
+        x[i] = 4.0 * x[i - 1] * (1.0 - x[i - 1])
+    return x[skip:]
+
+
+def henon(n, skip=1000):
+    pts = np.empty((n + skip, 2))
+    pts[0] = (0.1, 0.1)
+    for i in range(1, pts.shape[0]):
+        x, y = pts[i - 1]
+        pts[i] = (1.0 - 1.4 * x * x + y, 0.3 * x)
+    return pts[skip:]
+
+
+def quasi_periodic(n):
+    """Points on an invariant circle with an irrational rotation number (golden mean)."""
+    theta = 2 * np.pi * np.arange(n) * (np.sqrt(5) - 1) / 2
+    return np.column_stack([1.5 * np.cos(theta), 0.7 * np.sin(theta)])
+
+
+def fake_response(poincare, x_min=0.2, x_max=2.0, status=0, b=1.0, Fk_min=0.0, Fk_max=1.5):
+    return SimpleNamespace(poincare=np.asarray(poincare, float), x_min=x_min, x_max=x_max, status=status,
+                           Fk_min=Fk_min, Fk_max=Fk_max, params=SimpleNamespace(b=b),
+                           final_state=(0.5, -0.25))
+
+
+# ----------------------------------------------------------------------------------------- module shape
+def test_module_does_not_import_integrator_at_top_level():
+    tree = ast.parse(Path(A.__file__).read_text())
+    for node in tree.body:                                    # top-level statements only
+        if isinstance(node, ast.ImportFrom):
+            assert "integrate" not in (node.module or ""), "integrate must be imported lazily"
+        if isinstance(node, ast.Import):
+            assert not any("integrate" in a.name for a in node.names)
+    assert "integrator" in A.__doc__
+
+
+def test_named_constants():
+    assert A.LLE_CHAOS_THRESHOLD == pytest.approx(0.01)
+    assert 0 < A.PERIOD_RTOL < A.PERIOD_RTOL_LOOSE < 1
+    assert A.MAX_PERIOD == 64
+
+
+# ----------------------------------------------------------------------------------------- Poincare
+@pytest.mark.parametrize("phase", [0.0, 0.7])
+def test_poincare_section_of_known_sine(phase):
+    Omega, A0, phi0 = 1.3, 0.8, 0.4
+    T = 2 * np.pi / Omega
+    tau = np.arange(0.05, 30 * T, T / 20.3)                   # 20.3 samples a period: never on the section
+    X = A0 * np.sin(Omega * tau + phi0)
+    V = A0 * Omega * np.cos(Omega * tau + phi0)
+    P = poincare_section(tau, X, V, Omega, phase=phase)
+    n = np.arange(math.ceil((tau[0] * Omega - phase) / (2 * np.pi)),
+                  math.floor((tau[-1] * Omega - phase) / (2 * np.pi)) + 1)
+    assert P.shape == (n.size, 2)
+    arg = 2 * np.pi * n + phase + phi0
+    np.testing.assert_allclose(P[:, 0], A0 * np.sin(arg), atol=1e-4 * A0)
+    np.testing.assert_allclose(P[:, 1], A0 * Omega * np.cos(arg), atol=1e-3 * A0 * Omega)
+    assert detect_period(P, rtol=1e-3) == 1
+
+
+def test_poincare_section_exact_samples_and_ends():
+    Omega = 2.0
+    T = np.pi
+    tau = np.linspace(0.0, 4 * T, 4 * 16 + 1)                 # section times are samples, incl. both ends
+    X, V = np.cos(3 * tau), -3 * np.sin(3 * tau)
+    P = poincare_section(tau, X, V, Omega)
+    assert P.shape == (5, 2)
+    np.testing.assert_allclose(P[:, 0], X[::16], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(P[:, 1], V[::16], rtol=0, atol=1e-12)
+
+
+def test_poincare_section_errors():
+    with pytest.raises(ValueError):
+        poincare_section([0, 2, 1], [0, 0, 0], [0, 0, 0], 1.0)
+    with pytest.raises(ValueError):
+        poincare_section([0, 1, 2], [0, 0, 0], [0, 0, 0], 0.0)
+
+
+# ----------------------------------------------------------------------------------------- spectrum
+@pytest.mark.parametrize("window", ["hann", "boxcar"])
+def test_spectrum_sub_and_super_harmonic_amplitudes(window):
+    Omega, periods, spp = 1.7, 64, 64
+    tau = np.arange(periods * spp) * (2 * np.pi / Omega) / spp
+    amps = {1.0: 1.0, 0.5: 0.3, 1.5: 0.12}
+    X = 2.5 + sum(a * np.sin(f * Omega * tau + 0.3 * f) for f, a in amps.items())
+    freq, amp = spectrum(tau, X, Omega, window=window)
+    assert freq[1] == pytest.approx(1 / periods)
+    for f, a in amps.items():
+        k = int(np.argmin(np.abs(freq - f)))
+        assert freq[k] == pytest.approx(f)
+        assert amp[k] == pytest.approx(a, rel=0.02)
+    assert amp[0] < 1e-9                                       # mean removed
+    others = np.ones(freq.size, bool)
+    for f in amps:
+        others[np.abs(freq - f) <= 2.5 / periods] = False     # main lobes (Hann: +-2 bins)
+    assert amp[others].max() < 0.02 * 0.12
+
+
+def test_spectrum_truncates_to_whole_periods_and_keeps_mean():
+    Omega, spp = 1.0, 50
+    tau = np.arange(int(16.6 * spp)) * (2 * np.pi / Omega) / spp  # 16.6 periods -> 16 used
+    X = 1.0 + 0.5 * np.cos(Omega * tau)
+    freq, amp = spectrum(tau, X, Omega, remove_mean=False)
+    assert freq[1] == pytest.approx(1 / 16)
+    assert amp[0] == pytest.approx(1.0, rel=1e-9)
+    assert amp[np.argmin(np.abs(freq - 1))] == pytest.approx(0.5, rel=1e-9)
+
+
+def test_spectrum_rejects_non_uniform():
+    tau = np.sort(np.random.default_rng(1).uniform(0, 100, 1000))
+    with pytest.raises(ValueError):
+        spectrum(tau, np.sin(tau), 1.0)
+
+
+def test_spectrum_3d_rows_with_their_own_omega():
+    Omegas = np.array([0.8, 1.0, 1.3])
+    spp, periods = 32, 64
+    X, taus = [], []
+    for Om in Omegas:
+        tau = np.arange(periods * spp) * (2 * np.pi / Om) / spp
+        taus.append(tau)
+        X.append(0.4 * np.sin(Om * tau) + 0.1 * np.sin(0.5 * Om * tau))
+    pv, freqs, amp = spectrum_3d(np.array(taus), np.array(X), Omegas, param_values=Omegas, fmax=3.0)
+    assert amp.shape == (3, freqs.size) and freqs.max() <= 3.0
+    np.testing.assert_array_equal(pv, Omegas)
+    for f, a in ((1.0, 0.4), (0.5, 0.1)):
+        k = int(np.argmin(np.abs(freqs - f)))
+        np.testing.assert_allclose(amp[:, k], a, rtol=0.02)
+
+
+def test_spectrum_3d_from_dataset():
+    xr = pytest.importorskip("xarray")
+    Om, spp, periods = 1.2, 16, 32
+    tau = np.arange(periods * spp) * (2 * np.pi / Om) / spp
+    zeta = np.array([0.05, 0.1])
+    X = np.vstack([a * np.cos(Om * tau) for a in (1.0, 2.0)])
+    ds = xr.Dataset({"X": (("zeta", "time"), X), "tau": ("time", tau)}, coords={"zeta": zeta},
+                    attrs={"Omega": Om})
+    pv, freqs, amp = spectrum_3d(ds)
+    np.testing.assert_array_equal(pv, zeta)
+    k = int(np.argmin(np.abs(freqs - 1)))
+    np.testing.assert_allclose(amp[:, k], [1.0, 2.0], rtol=0.02)
+
+
+def test_spectrum_3d_from_sweep_series_dataset_with_diverged_row():
+    xr = pytest.importorskip("xarray")
+    Q, periods = 32, 64
+    u = np.arange(periods * Q) / Q                              # mesh phase: tau = 2 pi u / Omega
+    Omega = np.array([0.9, 1.1, 1.4])
+    X = np.vstack([0.3 * np.sin(2 * np.pi * u) + 0.05 * np.cos(np.pi * u)] * 3)
+    X[2] = np.nan
+    ds = xr.Dataset({"X_series": (("Omega", "t"), X)}, coords={"Omega": Omega, "u": ("t", u)})
+    pv, freqs, amp = spectrum_3d(ds, fmax=2)
+    np.testing.assert_array_equal(pv, Omega)
+    for f, a in ((1.0, 0.3), (0.5, 0.05)):
+        k = int(np.argmin(np.abs(freqs - f)))
+        np.testing.assert_allclose(amp[:2, k], a, rtol=0.02)
+    assert np.all(np.isnan(amp[2]))
+
+
+# ----------------------------------------------------------------------------------------- impact state
+@pytest.mark.parametrize("x_min, x_max, b, expected", [
+    (1.2, 3.0, 1.0, "none"),                 # always on the drive flank
+    (-3.0, -1.5, 1.0, "none"),               # always on the back flank
+    (0.5, 3.0, 1.0, "single-sided"),         # enters the backlash zone, never reaches -b
+    (-3.0, 0.2, 1.0, "single-sided"),        # mirror image
+    (-2.0, 2.0, 1.0, "double-sided"),        # through the whole zone
+    (-0.3, 0.9, 0.1, "double-sided"),
+    (1.0, 3.0, 1.0, "single-sided"),         # boundary: x_min == b, f(X) = 0 there
+    (-3.0, -1.0, 1.0, "single-sided"),       # boundary: x_max == -b
+    (-1.0, 3.0, 1.0, "single-sided"),        # boundary: touches -b, f = 0 but never < 0
+    (-0.5, 0.5, 1.0, "single-sided"),        # degenerate: stays inside the zone
+    (0.1, 0.3, 0.0, "none"),                 # no backlash
+    (-0.1, 0.3, 0.0, "double-sided"),
+])
+def test_impact_state_cases(x_min, x_max, b, expected):
+    assert impact_state(x_min, x_max, b) == expected
+
+
+def test_impact_state_from_response_and_arrays():
+    r = fake_response(periodic_points(1, 10), x_min=1.0000001, x_max=2.0, b=1.0)
+    assert impact_state(r) == "none"
+    assert impact_state(r, b=1.5) == "single-sided"
+    out = impact_state(np.array([2.0, 0.0, -2.0]), np.array([3.0, 3.0, 3.0]), 1.0)
+    assert list(out) == ["none", "single-sided", "double-sided"]
+    with pytest.raises(ValueError):
+        impact_state(float("nan"), 1.0, 1.0)
+    with pytest.raises(TypeError):
+        impact_state(0.0, 1.0)
+
+
+# ----------------------------------------------------------------------------------------- period
+@pytest.mark.parametrize("p", [1, 2, 3, 5, 8, 13, 64])
+def test_detect_period_synthetic(p):
+    pts = periodic_points(p, max(4 * p, 200), seed=p, noise=1e-9)
+    assert detect_period(pts) == p
+    assert detect_period(pts[:, 0]) == p                      # X only
+
+
+def test_detect_period_needs_two_periods_of_points():
+    pts = periodic_points(8, 16, seed=3)
+    assert detect_period(pts) == 8
+    assert detect_period(pts[:15]) is None
+    assert detect_period(periodic_points(64, 128)) == 64
+    assert detect_period(periodic_points(64, 127)) is None
+    assert detect_period(periodic_points(65, 200)) is None    # beyond max_period
+    assert detect_period(periodic_points(65, 200), max_period=80) == 65
+
+
+def test_detect_period_tolerance_is_relative_to_orbit_size():
+    noise = 1e-3 * np.random.default_rng(0).standard_normal((100, 2))
+    fixed_point = np.full((100, 2), 1e4) + noise               # spread ~ noise: tol = rtol*1 = 1e-6
+    assert detect_period(fixed_point) is None
+    assert detect_period(fixed_point, rtol=1e-2) == 1
+    pts = np.tile([[0.0, 0.0], [1.0, 1.0]], (50, 1)) * 1e4     # period 2 of size 1e4
+    pts[::2] += 1e-3                                           # 1e-3 << 1e-6 * 1e4 = 1e-2
+    assert detect_period(pts) == 2
+    pts2 = np.tile([[0.0, 0.0], [1e-4, 1e-4]], (50, 1))        # period 2 closer than the floor tol
+    assert detect_period(pts2, rtol=1e-6) == 2
+    assert detect_period(pts2, rtol=1e-3) == 1
+
+
+def test_detect_period_chaos_is_none():
+    assert detect_period(logistic(500)) is None
+    assert detect_period(henon(500)) is None
+    assert detect_period(quasi_periodic(500)) is None
+    assert detect_period(np.array([[np.nan, 1.0]] * 10)) is None
+
+
+# ----------------------------------------------------------------------------------------- 0-1 test
+@pytest.mark.parametrize("p", [1, 2, 3, 8])
+def test_zero_one_periodic_is_near_zero(p):
+    pts = periodic_points(p, 2000, seed=p)
+    assert zero_one_test(pts[:, 0]) < 0.2
+
+
+def test_zero_one_quasi_periodic_is_near_zero():
+    assert zero_one_test(quasi_periodic(2000)) < 0.2
+
+
+@pytest.mark.parametrize("series", ["logistic", "henon"])
+def test_zero_one_chaotic_is_near_one(series):
+    x = logistic(2000) if series == "logistic" else henon(2000)[:, 0]
+    K = zero_one_test(x)
+    assert K > 0.8
+    assert zero_one_test(x) == K                               # fixed seed: reproducible
+
+
+def test_zero_one_too_short():
+    with pytest.raises(ValueError):
+        zero_one_test(np.arange(10.0))
+
+
+# ----------------------------------------------------------------------------------------- Motion
+def test_motion_labels_and_validation():
+    assert Motion("periodic", 5, "single-sided", -0.05).label == "P5"
+    assert Motion("chaotic", None, "double-sided", 0.1).label == "chaos"
+    assert Motion("quasi-periodic").label == "quasi-periodic"
+    assert Motion("diverged").label == "diverged"
+    with pytest.raises(ValueError):
+        Motion("strange")
+    with pytest.raises(ValueError):
+        Motion("periodic", None)
+    with pytest.raises(ValueError):
+        Motion("periodic", 1, impact="both")
+    m = Motion("periodic", 1)
+    with pytest.raises(Exception):
+        m.period = 2                                           # frozen
+    assert math.isnan(m.lle) and math.isnan(m.K01)
+
+
+# ----------------------------------------------------------------------------------------- classify
+def test_classify_periodic():
+    r = fake_response(periodic_points(5, 200, noise=1e-10), x_min=0.3, x_max=2.5)
+    m = classify(r, lle=-0.05)
+    assert (m.kind, m.period, m.label, m.impact) == ("periodic", 5, "P5", "single-sided")
+    assert m.lle == -0.05 and m.Fk_min == 0.0 and m.Fk_max == 1.5
+
+
+def test_classify_chaotic_and_quasi_periodic():
+    m = classify(fake_response(henon(500), x_min=-1.5, x_max=1.5), lle=0.08)
+    assert (m.kind, m.label, m.period, m.impact) == ("chaotic", "chaos", None, "double-sided")
+    assert m.K01 > 0.8
+    m = classify(fake_response(quasi_periodic(500), x_min=1.5, x_max=3.0), lle=0.001)
+    assert (m.kind, m.label, m.impact) == ("quasi-periodic", "quasi-periodic", "none")
+
+
+def test_classify_slow_transient_with_negative_lle_is_periodic():
+    n = np.arange(300)[:, None]
+    pts = periodic_points(2, 300, seed=4) + 0.5 * 0.97 ** n    # still converging: 0.97^150 ~ 1e-2
+    assert detect_period(pts) is None
+    m = classify(fake_response(pts), lle=-0.05)
+    assert m.label == "P2"
+    m = classify(fake_response(pts), lle=0.0)                  # lle ~ 0: no proof of periodicity
+    assert m.kind == "quasi-periodic"
+
+
+def test_classify_without_lle_uses_zero_one_test():
+    assert classify(fake_response(henon(1000)), lle=float("nan")).label == "chaos"
+    assert classify(fake_response(quasi_periodic(1000)), lle=float("nan")).label == "quasi-periodic"
+    assert classify(fake_response(periodic_points(3, 100)), lle=float("nan")).label == "P3"
+
+
+def test_classify_diverged():
+    r = fake_response(np.full((10, 2), np.nan), status=1, x_min=np.nan, x_max=np.nan)
+    m = classify(r)                                            # no integrator needed either
+    assert (m.kind, m.label, m.period, m.impact) == ("diverged", "diverged", None, None)
+
+
+def test_classify_calls_largest_lyapunov_lazily(monkeypatch):
+    calls = []
+
+    def largest_lyapunov(params, x0, v0):
+        calls.append((params, x0, v0))
+        return -0.1
+
+    fake = types.ModuleType("gearlib.integrate")
+    fake.largest_lyapunov = largest_lyapunov
+    monkeypatch.setitem(sys.modules, "gearlib.integrate", fake)
+    import gearlib
+    monkeypatch.setattr(gearlib, "integrate", fake, raising=False)
+    r = fake_response(periodic_points(1, 50))
+    m = classify(r)
+    assert m.label == "P1" and m.lle == -0.1
+    assert calls == [(r.params, 0.5, -0.25)]
+
+
+# ----------------------------------------------------------------------------------------- sweep_labels
+def _sweep_dataset(xr, with_lle=False, b_swept=False):
+    n_pts = 300
+    rows = [periodic_points(1, n_pts), periodic_points(3, n_pts, seed=1), henon(n_pts),
+            np.full((n_pts, 2), np.nan)]
+    X = np.vstack([r[:, 0] for r in rows])
+    V = np.vstack([r[:, 1] for r in rows])
+    Omega = np.array([0.3, 0.9, 1.05, 3.0])
+    data = {"poincare_X": (("Omega", "sample"), X), "poincare_V": (("Omega", "sample"), V),
+            "x_min": ("Omega", [1.5, 0.2, -1.5, np.nan]), "x_max": ("Omega", [2.0, 2.0, 1.5, np.nan]),
+            "status": ("Omega", [0, 0, 0, 1])}
+    attrs = {}
+    if with_lle:
+        data["lle"] = ("Omega", [-0.1, -0.05, 0.09, np.nan])
+    if b_swept:
+        data["b"] = ("Omega", [1.0, 0.1, 1.0, 1.0])
+    else:
+        attrs["b"] = 1.0
+    return xr.Dataset(data, coords={"Omega": Omega}, attrs=attrs)
+
+
+@pytest.mark.parametrize("with_lle", [False, True])
+def test_sweep_labels(with_lle):
+    xr = pytest.importorskip("xarray")
+    out = sweep_labels(_sweep_dataset(xr, with_lle=with_lle))
+    assert list(out["label"].values) == ["P1", "P3", "chaos", "diverged"]
+    assert list(out["period"].values) == [1, 3, 0, 0]
+    assert list(out["impact"].values) == ["none", "single-sided", "double-sided", "n/a"]
+    assert list(out["kind"].values) == ["periodic", "periodic", "chaotic", "diverged"]
+    np.testing.assert_array_equal(out["Omega"].values, [0.3, 0.9, 1.05, 3.0])
+
+
+def test_sweep_labels_b_as_variable():
+    xr = pytest.importorskip("xarray")
+    out = sweep_labels(_sweep_dataset(xr, b_swept=True))
+    assert list(out["impact"].values) == ["none", "none", "double-sided", "n/a"]
+    ds = _sweep_dataset(xr)
+    ds.attrs.clear()
+    with pytest.raises(KeyError):
+        sweep_labels(ds)
