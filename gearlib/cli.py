@@ -10,12 +10,17 @@ on stderr (no usage dump, no traceback).
 
 Implemented:
   geometry   gear pair geometry and mesh stiffness numbers (``--json`` for machine-readable output).
+  state      motion / impact state and largest Lyapunov exponent at one parameter point.
+  sweep      one-parameter sweep to netCDF.
+  bench      benchmark of the integration engines.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+
+import numpy as np
 
 __all__ = ["main", "build_parser", "COMMANDS", "CLIError"]
 
@@ -133,8 +138,140 @@ def add_geometry_command(subparsers) -> None:
     p.set_defaults(func=_run_geometry)
 
 
+# ---------------------------------------------------------------------------------------- shared options
+def _add_param_options(p, omega_default=None):
+    """Model options shared by ``state`` and ``sweep``: load case, dimensionless parameters, model names."""
+    p.add_argument("--load", choices=("light", "heavy"), default="light", help="paper load case, default light")
+    p.add_argument("--Omega", type=float, default=omega_default, help="mesh frequency ratio")
+    p.add_argument("--zeta", type=float, help="damping ratio")
+    p.add_argument("--b", type=float, help="half backlash (dimensionless)")
+    p.add_argument("--mu", type=float, help="friction coefficient")
+    p.add_argument("--Fm", type=float, help="mean load")
+    p.add_argument("--Fa", type=float, help="transmission error amplitude")
+    p.add_argument("--phi", type=float, help="excitation phase [rad]")
+    p.add_argument("--stiffness", help="stiffness model (potential-energy, constant, rectangular, fourier)")
+    p.add_argument("--friction", help="friction model (paper, ref29, none)")
+    p.add_argument("--damping", help="damping reading (mean, paper, constant)")
+
+
+def _params_from_args(args):
+    from gearlib.model import paper_params
+
+    changes = {k: getattr(args, k) for k in ("Omega", "zeta", "b", "mu", "Fm", "Fa", "phi", "stiffness",
+                                                "friction", "damping") if getattr(args, k, None) is not None}
+    return paper_params(args.load, **changes)
+
+
+# ---------------------------------------------------------------------------------------- state
+def state_report(params, method="fast", transient=500, periods=200, x0=0.0, v0=0.0) -> dict:
+    """state_report(params, method="fast", transient=500, periods=200, x0=0.0, v0=0.0) -> dict
+
+    The classified state of one parameter point: motion label ("P5", "chaos", "quasi-periodic",
+    "diverged"), period, impact state, largest Lyapunov exponent and the dynamic load extremes."""
+    from gearlib.analysis import classify
+    from gearlib.integrate import simulate
+
+    r = simulate(params, transient, periods, method=method, x0=x0, v0=v0)
+    m = classify(r)
+    f = lambda v: None if v is None or not np.isfinite(v) else float(v)  # noqa: E731
+    return {"motion": m.label, "period": m.period, "impact": m.impact, "lle": f(m.lle),
+            "Fk_min": f(r.Fk_min), "Fk_max": f(r.Fk_max), "x_min": f(r.x_min), "x_max": f(r.x_max),
+            "status": r.status, "message": r.message}
+
+
+def _run_state(args) -> int:
+    if args.Omega is None:
+        raise CLIError("--Omega is required")
+    p = _params_from_args(args)
+    rep = state_report(p, args.method, args.transient, args.periods, args.x0, args.v0)
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        lle = "nan" if rep["lle"] is None else f"{rep['lle']:.4f}"
+        print(f"{rep['motion']}, {rep['impact']} impact, lle = {lle}, Fk in [{rep['Fk_min']}, {rep['Fk_max']}]")
+    return 0
+
+
+def add_state_command(subparsers) -> None:
+    """Register ``state``: the motion and impact state at one parameter point."""
+    p = subparsers.add_parser("state", help="motion state, impact state and Lyapunov exponent at one point",
+                              description="Simulate one point and classify it (period-n / chaos / "
+                                          "quasi-periodic / diverged, impact state, largest Lyapunov exponent).")
+    _add_param_options(p)
+    p.add_argument("--method", choices=("fast", "reference"), default="fast", help="integrator, default fast")
+    p.add_argument("--transient", type=int, default=500, help="transient mesh periods, default 500")
+    p.add_argument("--periods", type=int, default=200, help="recorded mesh periods, default 200")
+    p.add_argument("--x0", type=float, default=0.0, help="initial X, default 0")
+    p.add_argument("--v0", type=float, default=0.0, help="initial dX/dtau, default 0")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_run_state)
+
+
+# ---------------------------------------------------------------------------------------- sweep
+def _run_sweep(args) -> int:
+    from gearlib.sweeps import sweep
+
+    if args.num < 1:
+        raise CLIError(f"--num={args.num} is out of range, allowed: an integer >= 1")
+    p = _params_from_args(args)
+    values = np.linspace(args.start, args.stop, args.num)
+    ds = sweep(p, args.param, values, transient=args.transient, record=args.record,
+               steps_per_period=args.steps, start=args.init, keep=args.keep, lle=args.lle,
+               progress=False if args.quiet else None)
+    if args.out:
+        ds.to_netcdf(args.out)
+    counts = {k: int((ds.impact.values == k).sum()) for k in np.unique(ds.impact.values)}
+    summary = {"param": args.param, "num": int(args.num), "elapsed_s": ds.attrs["elapsed_s"],
+               "diverged": int((ds.status.values != 0).sum()), "impact_counts": counts, "out": args.out}
+    print(json.dumps(summary))
+    return 0
+
+
+def add_sweep_command(subparsers) -> None:
+    """Register ``sweep``: a one-parameter sweep written to netCDF."""
+    p = subparsers.add_parser("sweep", help="one-parameter sweep (bifurcation data) to netCDF",
+                              description="Sweep one parameter with the fast kernel and write the xarray "
+                                          "Dataset (Poincare points, extremes, impact, status) to netCDF.")
+    _add_param_options(p, omega_default=None)
+    p.add_argument("--param", required=True, help="parameter to sweep (Omega, zeta, b, mu, Fm, Fa, phi)")
+    p.add_argument("--start", type=float, required=True, help="first value")
+    p.add_argument("--stop", type=float, required=True, help="last value")
+    p.add_argument("--num", type=int, default=1000, help="number of values, default 1000")
+    p.add_argument("--transient", type=int, default=500, help="transient mesh periods, default 500")
+    p.add_argument("--record", type=int, default=200, help="recorded mesh periods, default 200")
+    p.add_argument("--steps", type=int, default=256, help="RK4 steps per mesh period, default 256")
+    p.add_argument("--init", choices=("zero", "continue-forward", "continue-backward"), default="zero",
+                   help="initial state of each point, default zero")
+    p.add_argument("--keep", choices=("poincare", "series"), default="poincare", help="what to keep")
+    p.add_argument("--lle", action="store_true", help="also compute the largest Lyapunov exponent per point")
+    p.add_argument("--out", help="netCDF output file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run_sweep)
+
+
+# ---------------------------------------------------------------------------------------- bench
+def _run_bench(args) -> int:
+    from gearlib import bench
+
+    r = bench.run(quick=args.quick)
+    if args.json:
+        print(json.dumps(r, indent=2))
+    else:
+        print(bench.format_report(r))
+    return 0
+
+
+def add_bench_command(subparsers) -> None:
+    """Register ``bench``: integration engine benchmark (see gearlib.bench)."""
+    p = subparsers.add_parser("bench", help="benchmark: solve_ivp vs the fast kernel, sweep time, steps/s",
+                              description="Benchmark the integrators (gearlib.bench).")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--quick", action="store_true", help="fewer repetitions (under a minute)")
+    p.set_defaults(func=_run_bench)
+
+
 # ---------------------------------------------------------------------------------------- parser
-COMMANDS = [add_geometry_command]
+COMMANDS = [add_geometry_command, add_state_command, add_sweep_command, add_bench_command]
 """Functions ``f(subparsers)`` that register one subcommand each."""
 
 

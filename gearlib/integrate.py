@@ -341,6 +341,6 @@ def lyapunov_many(plist, x0, v0, transient=LLE_TRANSIENT, periods=LLE_PERIODS, s
         lle = np.empty(len(idx))
         st = np.empty(len(idx), np.int64)
         _k.lyapunov_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                           grid, K, D, transient, periods, lle, st)
+                           grid, K, D, C, Sn, transient, periods, lle, st)
         out[idx] = lle
     return out

@@ -125,18 +125,25 @@ def _herm(x0, x1, d0, d1, s):
             + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * d1)
 
 
-@njit(cache=True)
-def _acc(x, v, t, j, u0, du, K, D, z2, Fm, Ac, As, b):
-    """Acceleration of eq. (17) at fraction t of step j (coefficients interpolated inside the step)."""
-    Kt = _q3(K[j, 0], K[j, 1], K[j, 2], t)
-    Dt = _q3(D[j, 0], D[j, 1], D[j, 2], t)
-    ang = 2.0 * math.pi * (u0 + t * du)
-    return Fm + Ac * math.cos(ang) - As * math.sin(ang) - z2 * Dt * v - Kt * _f(x, b)
+@njit(cache=True, inline="always")
+def _rot(c0, s0, d):
+    """(cos(a + d), sin(a + d)) from (cos a, sin a) = (c0, s0): Taylor series of cos d, sin d for |d| < 0.25
+    (error below 1e-18), math.cos / math.sin otherwise."""
+    if abs(d) < 0.25:
+        d2 = d * d
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0)))))
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
+    else:
+        cd = math.cos(d)
+        sd = math.sin(d)
+    return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
 @njit(cache=True)
-def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent):
-    """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv)."""
+def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent):
+    """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv).
+    Coefficients inside the step: quadratic through the table values; forcing: exact (rotation of the
+    step-start phase)."""
     hs = (tb - ta) * h
     tm = 0.5 * (ta + tb)
     Km = _q3(K[j, 0], K[j, 1], K[j, 2], tm)
@@ -145,12 +152,13 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangen
     Da = _q3(D[j, 0], D[j, 1], D[j, 2], ta)
     Kb = _q3(K[j, 0], K[j, 1], K[j, 2], tb)
     Db = _q3(D[j, 0], D[j, 1], D[j, 2], tb)
-    pa = 2.0 * math.pi * (u0 + ta * du)
-    pm = 2.0 * math.pi * (u0 + tm * du)
-    pb = 2.0 * math.pi * (u0 + tb * du)
-    Fa_ = Fm + Ac * math.cos(pa) - As * math.sin(pa)
-    Fm_ = Fm + Ac * math.cos(pm) - As * math.sin(pm)
-    Fb_ = Fm + Ac * math.cos(pb) - As * math.sin(pb)
+    w = 2.0 * math.pi * du
+    ca, sa = _rot(C[j, 0], Sn[j, 0], w * ta)
+    cm, sm = _rot(C[j, 0], Sn[j, 0], w * tm)
+    cb, sb = _rot(C[j, 0], Sn[j, 0], w * tb)
+    Fa_ = Fm + Ac * ca - As * sa
+    Fm_ = Fm + Ac * cm - As * sm
+    Fb_ = Fm + Ac * cb - As * sb
     a1 = Fa_ - z2 * Da * v - Ka * _f(x, b)
     x2 = x + 0.5 * hs * v
     v2 = v + 0.5 * hs * a1
@@ -261,7 +269,7 @@ def _first_crossing(x0, x1, d0, d1, b, smin):
 
 
 @njit(cache=True)
-def step_point(x, v, dx, dv, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent, ext, xpre=0.0, vpre=0.0,
+def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, ext, xpre=0.0, vpre=0.0,
                have_pre=False):
     """One full step j of one point with located backlash crossings; ext = [xmin, xmax] updated in place
     with the interpolated extremes and crossing points inside the step; ext[2] = number of crossings.
@@ -273,7 +281,7 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent, ext
         if it == 0 and have_pre and not tangent:
             xn, vn, dxn, dvn = xpre, vpre, dx, dv
         else:
-            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent)
+            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
         span = (1.0 - ta) * h
         d0 = span * v
         d1 = span * vn
@@ -285,12 +293,12 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent, ext
                 ext[1] = max(ext[1], y)
             return xn, vn, dxn, dvn
         tc = ta + s * (1.0 - ta)
-        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent)
+        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
         ext[0] = min(ext[0], x)
         ext[1] = max(ext[1], x)
         ext[2] += 1.0
         ta = tc
-    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, z2, Fm, Ac, As, b, tangent)
+    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
     return xn, vn, dxn, dvn
 
 
@@ -433,7 +441,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         ext[0] = np.inf
                         ext[1] = -np.inf
                         xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, du * Tl[p], j, u0, du,
-                                                      K, D, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
+                                                      K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
                                                       x[p], v[p], True)
                         x[p] = xn
                         v[p] = vn
@@ -475,7 +483,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
 
 # ----------------------------------------------------------------------------- Lyapunov exponent
 @njit(cache=True, parallel=True)
-def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, n_trans, n_rec, out_lle, out_status):
+def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec, out_lle, out_status):
     """Largest Lyapunov exponent (per unit tau) of each point by Benettin's method: the tangent vector of
     the variational equation d(dX)' = dV, d(dV)' = -2 zeta D dV - K f'(X) dX (f' = 1 outside +-b, 0 inside;
     the coefficient jumps at fixed phases need no saltation matrix, f being continuous) is integrated with
@@ -493,7 +501,7 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, n_trans, n_rec, ou
         for per in range(n_trans + n_rec):
             for j in range(S):
                 du = grid[j + 1] - grid[j]
-                x, v, dx, dv = step_point(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, z2[p], Fm[p],
+                x, v, dx, dv = step_point(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
                                           Ac[p], As[p], b[p], True, ext)
             nrm = math.sqrt(dx * dx + dv * dv)
             if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT) or not (nrm > 0.0 and nrm < 1e300):

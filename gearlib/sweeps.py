@@ -22,6 +22,7 @@ import xarray as xr
 
 from . import kernels as _k
 from .integrate import STEPS_PER_PERIOD, lyapunov_many, point_arrays, step_tables, _int_arg, _float_arg
+from .analysis import IMPACT_STATES as IMPACT_NAMES, _impact_codes
 from .model import Params
 
 __all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "impact_codes"]
@@ -35,17 +36,14 @@ PROGRESS_AFTER_S = 3.0
 STEP_COST_S = 6e-9
 #: Points per batch when a progress bar is shown.
 BATCH = 512
-IMPACT_NAMES = ("none", "single-sided", "double-sided")
 
 
 def impact_codes(x_min, x_max, b):
-    """Impact state code per point by the paper's definitions (Sec. 2.1): 0 none (x_min > b or
-    x_max < -b), 2 double-sided (x_min < -b and x_max > b), 1 single-sided otherwise; -1 if not finite."""
-    x_min = np.asarray(x_min, dtype=float)
-    x_max = np.asarray(x_max, dtype=float)
-    b = np.broadcast_to(np.asarray(b, dtype=float), x_min.shape)
-    code = np.where((x_min > b) | (x_max < -b), 0, np.where((x_min < -b) & (x_max > b), 2, 1))
-    return np.where(np.isfinite(x_min) & np.isfinite(x_max), code, -1)
+    """Impact state code per point by the paper's definitions (``analysis.impact_state``): 0 none,
+    1 single-sided, 2 double-sided; -1 where the extremes are not finite (a diverged point)."""
+    lo, hi, bb = np.broadcast_arrays(np.asarray(x_min, float), np.asarray(x_max, float), np.asarray(b, float))
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    return np.where(ok, _impact_codes(np.where(ok, lo, 0.0), np.where(ok, hi, 0.0), bb), -1)
 
 
 def _check(name, values, start, keep):
