@@ -189,10 +189,13 @@ def _reference(params, transient, periods, x0, v0, Q, rtol, atol):
 
     events_for = {1: [ev_factory(b, -1)], -1: [ev_factory(-b, 1)], 0: [ev_factory(b, 1), ev_factory(-b, -1)]}
     next_region = {1: [0], -1: [0], 0: [1, -1]}
+    if b == 0.0:  # no dead zone: f(X) = X everywhere, nothing to locate
+        region_f = {r: (lambda x: x) for r in (1, 0, -1)}
+        events_for = {1: [], 0: [], -1: []}
 
     y = np.array([x0, v0], dtype=float)
     r = _k_region(y[0], y[1], b)
-    pts = np.empty((periods, 2))
+    pts = np.full((periods, 2), np.nan)
     tq = (np.arange(periods * Q) / Q + transient) * T
     sX = np.full(tq.size, np.nan)
     sV = np.full(tq.size, np.nan)
@@ -237,7 +240,7 @@ def _reference(params, transient, periods, x0, v0, Q, rtol, atol):
             status = 1
         if status:
             if rec:
-                pts[per - transient:] = np.nan
+                pts[per - transient + 1:] = np.nan
             break
     return pts[:, 0], pts[:, 1], np.array([xmin, xmax]), status, y, sX, sV, {"nfev": nfev, "crossings": ncross}
 

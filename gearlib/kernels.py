@@ -28,7 +28,7 @@ from numba import njit, prange
 DIVERGENCE_LIMIT = 1e6
 #: Largest number of points per chunk in the parallel sweep kernel (the vectorised inner loop runs over a
 #: chunk; chunks are spread over the threads). Results do not depend on the chunking.
-CHUNK = 256
+CHUNK = 128
 
 
 def chunk_size(P, threads):
@@ -409,11 +409,12 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         a0[p] = k1
                         x[p] = xn
                         v[p] = vn
-                        fk = K1 * _f(xn, bb)
+                        fk = K1 * _f(xn, bb)    # load just before the end of the step
+                        fk0 = K0 * _f(xx, bb)   # and just after its start (after a stiffness jump)
                         xmin[p] = min(xmin[p], xn)
                         xmax[p] = max(xmax[p], xn)
-                        fmin[p] = min(fmin[p], fk)
-                        fmax[p] = max(fmax[p], fk)
+                        fmin[p] = min(fmin[p], min(fk, fk0))
+                        fmax[p] = max(fmax[p], max(fk, fk0))
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
                         cand[p] = cc
                         ncand += cc

@@ -107,10 +107,11 @@ class Params:
         if self.damping not in DAMPING_MODELS:
             raise ValueError(f"damping={self.damping!r} is not a known damping reading, allowed: "
                              f"{', '.join(DAMPING_MODELS)}")
-        # eta_i must stay positive (a negative effective stiffness would be unphysical): the largest
-        # friction factor |m_e (l1/(m1 rb1) + l2/(m2 rb2))| over the path times mu must stay below 1.
+        # eta_i must stay positive (a negative effective stiffness would be unphysical). Only lambda = -1
+        # (after the pitch point, s in [p, eps]) can lower eta; the arm factor is linear in s, so its
+        # largest value there is at an end of that interval.
         g = self.gear
-        l1, l2 = g.arms(np.array([0.0, g.contact_ratio]))
+        l1, l2 = g.arms(np.array([g.pitch_point_phase, g.contact_ratio]))
         arm = float(np.max(g.m_e * (l1 / (g.m1 * g.rb1) + l2 / (g.m2 * g.rb2))))
         if self.mu * arm >= 1.0:
             raise ValueError(f"mu={self.mu!r} is out of range for this gear, allowed range [0, {1.0 / arm:.3g}) "
