@@ -87,13 +87,9 @@ endif
 bench: env ## timing benchmark: python -m gearlib bench
 	$(PY) -m gearlib bench
 
-lab: env ## JupyterLab on the project's env with the explorer notebook
-	@if [ -f notebooks/00_explore.ipynb ]; then \
-	    $(VENV)/bin/jupyter lab notebooks/00_explore.ipynb; \
-	else \
-	    echo "notebooks/00_explore.ipynb does not exist yet - opening JupyterLab on notebooks/"; \
-	    $(VENV)/bin/jupyter lab notebooks/; \
-	fi
+lab: env ## JupyterLab on the project's env (.venv kernel) with notebooks/00_explore.ipynb open
+	JUPYTER_PREFER_ENV_PATH=1 $(PY) -m jupyter lab --ServerApp.root_dir=$(CURDIR) \
+	    $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS) notebooks/00_explore.ipynb
 
 clean: ## remove build/, figures/ and caches (keeps .venv)
 	rm -rf build figures .pytest_cache .numba_cache

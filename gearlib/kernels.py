@@ -482,6 +482,41 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             out_ext[lo + p, 3] = fmax[p] if not dead[p] else np.nan
 
 
+@njit(cache=True, inline="always")
+def _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb):
+    """Whole-step RK4 of eq. (17) and its variational equation with the table coefficients."""
+    hh = 0.5 * h
+    K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
+    c0 = zz * D[j, 0]; cm = zz * D[j, 1]; c1 = zz * D[j, 2]
+    g0 = fm + ac * C[j, 0] - as_ * Sn[j, 0]
+    gm = fm + ac * C[j, 1] - as_ * Sn[j, 1]
+    g1 = fm + ac * C[j, 2] - as_ * Sn[j, 2]
+    a1 = g0 - c0 * v - K0 * _f(x, bb)
+    x2 = x + hh * v
+    v2 = v + hh * a1
+    a2 = gm - cm * v2 - Km * _f(x2, bb)
+    x3 = x + hh * v2
+    v3 = v + hh * a2
+    a3 = gm - cm * v3 - Km * _f(x3, bb)
+    x4 = x + h * v3
+    v4 = v + h * a3
+    a4 = g1 - c1 * v4 - K1 * _f(x4, bb)
+    e1 = dv
+    q1 = -c0 * dv - K0 * _df(x, bb) * dx
+    y2 = dx + hh * e1
+    e2 = dv + hh * q1
+    q2 = -cm * e2 - Km * _df(x2, bb) * y2
+    y3 = dx + hh * e2
+    e3 = dv + hh * q2
+    q3 = -cm * e3 - Km * _df(x3, bb) * y3
+    y4 = dx + h * e3
+    e4 = dv + h * q3
+    q4 = -c1 * e4 - K1 * _df(x4, bb) * y4
+    hs = h * (1.0 / 6.0)
+    return (x + hs * (v + 2.0 * (v2 + v3) + v4), v + hs * (a1 + 2.0 * (a2 + a3) + a4),
+            dx + hs * (e1 + 2.0 * (e2 + e3) + e4), dv + hs * (q1 + 2.0 * (q2 + q3) + q4))
+
+
 # ----------------------------------------------------------------------------- Lyapunov exponent
 @njit(cache=True, parallel=True)
 def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec, out_lle, out_status):
@@ -502,8 +537,13 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_
         for per in range(n_trans + n_rec):
             for j in range(S):
                 du = grid[j + 1] - grid[j]
-                x, v, dx, dv = step_point(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
-                                          Ac[p], As[p], b[p], True, ext)
+                h = du * T[p]
+                xn, vn, dxn, dvn = _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, z2[p], Fm[p], Ac[p],
+                                                      As[p], b[p])
+                if _may_cross(x, xn, v, vn, h, b[p]):  # rare: locate the crossing and split the step
+                    xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
+                                                  Ac[p], As[p], b[p], True, ext)
+                x, v, dx, dv = xn, vn, dxn, dvn
             nrm = math.sqrt(dx * dx + dv * dv)
             if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT) or not (nrm > 0.0 and nrm < 1e300):
                 status = 1
