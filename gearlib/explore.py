@@ -168,12 +168,13 @@ class _TextCache:
 
     Since matplotlib 3.11 every text draw lays the string out and renders it glyph by glyph, about 1 ms
     per tick label here, which made the tick labels most of an update. A line of text (no mathtext, not
-    rotated) is rendered once per string, font, colour and quarter-pixel position with the renderer's own
+    rotated) is rendered once per string, font, colour and pixel position (SUBPIXEL) with the renderer's own
     ``draw_text`` onto a small transparent ``RendererAgg``, and afterwards composited with ``draw_image``
-    (identical up to the quarter-pixel rounding). Anything else goes to the original ``draw_text``."""
+    (identical up to the rounding of its position to 1/SUBPIXEL pixel). Anything else goes to the
+    original ``draw_text``."""
 
     PAD = 3
-    SUBPIXEL = 4
+    SUBPIXEL = 1
     MAX_ENTRIES = 4000
 
     def __init__(self, renderer):
@@ -184,8 +185,9 @@ class _TextCache:
     def __call__(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
         if ismath or angle != 0 or not s:
             return self.original(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
-        ix, iy = math.floor(x), math.floor(y)  # y counts down from the top here
-        fx, fy = round((x - ix) * self.SUBPIXEL), round((y - iy) * self.SUBPIXEL)
+        Q = self.SUBPIXEL
+        ix, fx = divmod(round(x * Q), Q)  # y counts down from the top here
+        iy, fy = divmod(round(y * Q), Q)
         key = (s, hash(prop), tuple(gc.get_rgb()), gc.get_alpha(), gc.get_antialiased(), fx, fy)
         hit = self.cache.get(key)
         if hit is None:
@@ -576,10 +578,10 @@ class Explorer:
         self.timing = {"simulate_ms": (t1 - t0) * 1e3, "lle_ms": (t2 - t1) * 1e3,
                        "classify_ms": (t3 - t2) * 1e3, "figure_ms": (t4 - t3) * 1e3,
                        "total_ms": (t4 - t0) * 1e3, "cpu_ms": (time.process_time() - c0) * 1e3}
-        self.state.value = self._state_html(m)
         self.info.value = self._info_html(p, r)
         self.reproduce_html.value = ("<pre style='font-size:11px;line-height:1.3;white-space:pre-wrap;"
                                      "margin:0'>" + html.escape(self.reproduce()) + "</pre>")
+        self.state.value = self._state_html(m)  # last: once the state shows, so does everything else
         return m
 
     @staticmethod
@@ -630,9 +632,12 @@ class Explorer:
     def update_timing(self, n=5, values=None) -> dict:
         """update_timing(n=5, values=None) -> dict of median milliseconds per stage over n updates
         (simulate_ms, lle_ms, classify_ms, figure_ms, total_ms: wall-clock; cpu_ms: the process' CPU
-        time, less sensitive to other load on the machine); Omega cycles through ``values``
-        (default 1.0, 1.2, 0.3, 2.0, 0.8) so that every update draws new data. Restores Omega."""
-        values = list(values or (1.0, 1.2, 0.3, 2.0, 0.8))
+        time, less sensitive to other load on the machine); Omega takes the ``values`` in turn (default n
+        distinct values over 0.35 ... 2.45, periodic and chaotic states), so every update computes and draws
+        new data. Restores Omega."""
+        if values is None:
+            values = np.round(np.linspace(0.35, 2.45, max(int(n), 2)), 2)
+        values = [float(v) for v in values]
         keep = self.sliders["Omega"].value
         runs = []
         self._hold = True

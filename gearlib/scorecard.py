@@ -53,13 +53,14 @@ from . import kernels as _k
 from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, PERIOD_RTOL_LOOSE, _decide, detect_period,
                        impact_state)
 from .integrate import lyapunov_many, point_arrays, step_tables
+from .geometry import paper_gear
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
 from .stiffness import STIFFNESS_MODELS
 
 __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "Resolution", "PUBLICATION", "QUICK", "INITIAL_STATES",
            "load_statements", "evaluate", "evaluate_many", "summary", "score", "to_frame", "to_markdown",
            "section_rows", "mismatches", "write_report", "reading_setup", "identify", "best_reading",
-           "IDENTIFICATION_GRID", "KS_REL_TOL", "resolution", "SECTION_PARAM"]
+           "IDENTIFICATION_GRID", "BORE_RATIOS", "KS_REL_TOL", "resolution", "SECTION_PARAM"]
 
 DATA_PATH = Path(__file__).with_name("data") / "paper_statements.csv"
 FIELDS = ("id", "section", "figure", "load", "kind", "param", "value", "lo", "hi", "check", "n", "stated",
@@ -933,26 +934,35 @@ IDENTIFICATION_GRID = {
     "Fm": (0.06, 0.08, 0.1, 0.12, 0.15, 0.2),
     "phi": (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi),
 }
+#: Bore ratios (bore radius / root radius, ``GearPair.bore_ratio``; not given by the paper) for the optional
+#: bore-ratio stage of ``identify``: ``identify(grid={"bore_ratio": BORE_RATIOS})``. Off by default.
+BORE_RATIOS = (0.3, 0.4, 0.5, 0.6, 0.7, 0.8)
 #: Printed force ratios Fm/Fa of the two loads.
 FORCE_RATIO = {load: v["Fm"] / v["Fa"] for load, v in PAPER_LOADS.items()}
 
 
-def reading_setup(damping="mean", stiffness="potential-energy", Fm=0.1, phi=0.0):
-    """reading_setup(damping="mean", stiffness="potential-energy", Fm=0.1, phi=0.0) -> setup(load, **changes)
+def reading_setup(damping="mean", stiffness="potential-energy", Fm=0.1, phi=0.0, bore_ratio=None):
+    """reading_setup(damping="mean", stiffness="potential-energy", Fm=0.1, phi=0.0, bore_ratio=None)
+    -> setup(load, **changes)
 
     A set-up function for ``evaluate``: ``paper_params(load)`` with the given damping reading, stiffness
-    model, mean load Fm (Fa = Fm / (Fm/Fa), the printed ratio 0.5 light, 2 heavy) and excitation phase."""
+    model, mean load Fm (Fa = Fm / (Fm/Fa), the printed ratio 0.5 light, 2 heavy), excitation phase and,
+    unless None, the gear's bore ratio (``paper_gear().replace(bore_ratio=...)``; it changes the shape of
+    the potential-energy pair stiffness)."""
     if damping not in DAMPING_MODELS:
         raise ValueError(f"damping={damping!r}, allowed: {', '.join(DAMPING_MODELS)}")
     if stiffness not in STIFFNESS_MODELS:
         raise ValueError(f"stiffness={stiffness!r}, allowed: {', '.join(STIFFNESS_MODELS)}")
+    extra = {} if bore_ratio is None else {"gear": paper_gear().replace(bore_ratio=float(bore_ratio))}
 
     def setup(load, **changes):
         base = paper_params(load)
         p = base.replace(damping=damping, stiffness=stiffness, Fm=float(Fm), Fa=float(Fm) / FORCE_RATIO[load],
-                         phi=float(phi))
+                         phi=float(phi), **extra)
         return p.replace(**changes) if changes else p
     setup.reading = {"damping": damping, "stiffness": stiffness, "Fm": float(Fm), "phi": float(phi)}
+    if bore_ratio is not None:
+        setup.reading["bore_ratio"] = float(bore_ratio)
     return setup
 
 
@@ -960,6 +970,16 @@ def _phi_text(phi):
     k = phi / (0.5 * math.pi)
     return {0: "0", 1: "pi/2", 2: "pi", 3: "3pi/2"}.get(int(round(k)), f"{phi:.3g}") if abs(k - round(k)) < 1e-9 \
         else f"{phi:.3g}"
+
+
+def _bore_matters(stiffness, bore_ratio):
+    """Whether the bore ratio changes the normalised pair stiffness of a stiffness model (it does not for
+    the models that only use k_m and the contact ratio, e.g. 'rectangular', 'constant')."""
+    from .stiffness import pair_stiffness
+    u = np.linspace(0.0, 2.0, 101)
+    g0 = paper_gear()
+    return not np.allclose(pair_stiffness(g0, stiffness, u),
+                           pair_stiffness(g0.replace(bore_ratio=float(bore_ratio)), stiffness, u), rtol=1e-9, atol=0)
 
 
 def identify(quick=True, *, resolution=None, grid=None, top=2, robustness=0.05, statements=None):
@@ -972,11 +992,13 @@ def identify(quick=True, *, resolution=None, grid=None, top=2, robustness=0.05, 
     1. every damping reading x stiffness model at Fm = 0.1, phi = 0;
     2. the Fm scale (Fm/Fa fixed at the printed ratios) for the ``top`` best so far;
     3. the excitation phase phi for the ``top`` best so far;
-    4. robustness of the ``top`` best: the score at Fm * (1 -+ ``robustness``), reported as ``score_nbhd``
+    4. (optional, only if ``grid`` has a ``"bore_ratio"`` tuple, e.g. ``BORE_RATIOS``) the gear's bore
+       ratio for the ``top`` best so far (the other rows keep the default gear, bore ratio 0.5);
+    5. robustness of the ``top`` best: the score at Fm * (1 -+ ``robustness``), reported as ``score_nbhd``
        (mean score [%] over Fm * (1 - r, 1, 1 + r)); these neighbours are not candidates themselves.
 
-    Rows: stage, damping, stiffness, Fm, Fa_light, phi, matched, total, score [%], score_nbhd (NaN where not
-    computed), sorted by score (ties: earlier stage, then grid order). ``best_reading`` picks the
+    Rows: stage, damping, stiffness, Fm, Fa_light, phi, [bore_ratio, with stage 4 only,] matched, total,
+    score [%], score_nbhd (NaN where not computed), sorted by score (ties: earlier stage, then grid order). ``best_reading`` picks the
     best-supported reading from it (the best ``score_nbhd``).
     ``table.attrs``: ``never_matched`` (ids no evaluated reading reproduces, neighbours included),
     ``best_unmatched`` (ids the top-scoring reading misses), ``reproduced_by`` (for every id, the
@@ -1015,19 +1037,28 @@ def identify(quick=True, *, resolution=None, grid=None, top=2, robustness=0.05, 
     candidates(1, [(d, s, fm0, ph0) for d in g["damping"] for s in g["stiffness"]])
     candidates(2, [(d, s, fm, ph) for d, s, _, ph in ranked()[:top] for fm in g["Fm"]])
     candidates(3, [(d, s, fm, ph) for d, s, fm, _ in ranked()[:top] for ph in g["phi"]])
+    bores = tuple(float(x) for x in (g.get("bore_ratio") or ()))
+    if bores:
+        br0 = paper_gear().bore_ratio  # the default gear: the reading already scored, no 5th element
+        candidates(4, [(d, s, fm, ph) if br == br0 or not _bore_matters(s, br) else (d, s, fm, ph, br)
+                       for d, s, fm, ph, *_ in ranked()[:top] for br in bores])
     nb = {}
     if robustness:
         best = ranked()[:top]
-        near = {r: [(r[0], r[1], _rv(r[2] * (1 + k * robustness)), r[3]) for k in (-1, 1)] for r in best}
+        near = {r: [(r[0], r[1], _rv(r[2] * (1 + k * robustness))) + tuple(r[3:]) for k in (-1, 1)] for r in best}
         run([q for qs in near.values() for q in qs])
         for r, qs in near.items():
             nb[r] = round(100.0 * np.mean([scored[q][0] / scored[q][1] for q in [r] + qs]), 1)
+    bore_of = lambda r: r[4] if len(r) > 4 else paper_gear().bore_ratio  # noqa: E731
     recs = []
     for r in ranked():
         m, n = scored[r]
-        recs.append({"stage": stage[r], "damping": r[0], "stiffness": r[1], "Fm": r[2],
-                     "Fa_light": _rv(r[2] / FORCE_RATIO["light"]), "phi": _phi_text(r[3]), "matched": m,
-                     "total": n, "score": round(100.0 * m / n, 1), "score_nbhd": nb.get(r, math.nan)})
+        rec = {"stage": stage[r], "damping": r[0], "stiffness": r[1], "Fm": r[2],
+               "Fa_light": _rv(r[2] / FORCE_RATIO["light"]), "phi": _phi_text(r[3])}
+        if bores:
+            rec["bore_ratio"] = bore_of(r)
+        rec.update({"matched": m, "total": n, "score": round(100.0 * m / n, 1), "score_nbhd": nb.get(r, math.nan)})
+        recs.append(rec)
     table = pd.DataFrame(recs)
     ids = [r["id"] for r in stmts]
     anyone = set().union(*matched.values()) if matched else set()
@@ -1035,14 +1066,16 @@ def identify(quick=True, *, resolution=None, grid=None, top=2, robustness=0.05, 
     table.attrs["never_matched"] = [i for i in ids if i not in anyone]
     table.attrs["best_unmatched"] = [i for i in ids if best is not None and i not in matched[best]]
     table.attrs["evaluated"] = len(scored)
-    lab = lambda r: f"{r[0]}/{r[1]}/Fm={_fmt(r[2])}/phi={_phi_text(r[3])}"  # noqa: E731
+    lab = lambda r: (f"{r[0]}/{r[1]}/Fm={_fmt(r[2])}/phi={_phi_text(r[3])}"  # noqa: E731
+                     + (f"/bore={_fmt(r[4])}" if len(r) > 4 else ""))
     table.attrs["reproduced_by"] = {i: [(lab(r), round(100.0 * scored[r][0] / scored[r][1], 1)) for r in order
                                         if i in matched[r]] for i in ids}
     return table
 
 
 def best_reading(table) -> dict:
-    """best_reading(identify_table) -> dict(damping=, stiffness=, Fm=, phi=) (phi in rad).
+    """best_reading(identify_table) -> dict(damping=, stiffness=, Fm=, phi=) (phi in rad; plus bore_ratio=
+    if the table has the optional bore-ratio column), accepted by ``reading_setup(**best)``.
 
     The best-supported reading: among the rows whose ``score_nbhd`` (mean score over the Fm neighbourhood)
     was computed, the one with the highest ``score_nbhd`` (ties: the higher score, then table order), so a
@@ -1056,5 +1089,8 @@ def best_reading(table) -> dict:
     else:
         r = table.iloc[0]
     phi = {"0": 0.0, "pi/2": 0.5 * math.pi, "pi": math.pi, "3pi/2": 1.5 * math.pi}.get(str(r["phi"]))
-    return {"damping": str(r["damping"]), "stiffness": str(r["stiffness"]), "Fm": float(r["Fm"]),
-            "phi": float(r["phi"]) if phi is None else phi}
+    out = {"damping": str(r["damping"]), "stiffness": str(r["stiffness"]), "Fm": float(r["Fm"]),
+           "phi": float(r["phi"]) if phi is None else phi}
+    if "bore_ratio" in table:
+        out["bore_ratio"] = float(r["bore_ratio"])
+    return out

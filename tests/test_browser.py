@@ -199,9 +199,12 @@ def test_explorer_in_jupyterlab_in_chromium(tmp_path):
                     " return t != s && /^P1\\b/.test(t); }", arg=after_key, timeout=UPDATE_S * 1000)
                 final = _state(page)
                 assert _label(final) == "P1" and "impact: none" in final, final
-                assert readout.inner_text().strip() == "0.30"
+                # the state is sent last by Explorer.update: the rest is there already
                 repro = page.locator(".gearlib-reproduce").first.inner_text()
-                assert "replace(Omega=0.3)" in repro and "--Omega 0.3" in repro
+                assert "replace(Omega=0.3)" in repro and "--Omega 0.3" in repro, repro
+                page.wait_for_function(
+                    "() => document.querySelector('.gearlib-Omega .widget-readout').innerText.trim() == '0.30'",
+                    timeout=5000)
 
                 SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
                 page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(r"^View$")).first.click()

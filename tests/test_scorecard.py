@@ -135,3 +135,13 @@ def test_reading_setup_keeps_the_force_ratio():
     assert sc.reading_setup()("light") == paper_params("light")
     with pytest.raises(ValueError, match="damping"):
         sc.reading_setup(damping="viscous")
+
+
+def test_reading_setup_bore_ratio_and_the_bore_stage_filter():
+    s = sc.reading_setup(bore_ratio=0.3)
+    assert s("light").gear.bore_ratio == 0.3 and s.reading["bore_ratio"] == 0.3
+    assert "bore_ratio" not in sc.reading_setup().reading
+    assert sc.reading_setup(bore_ratio=0.5)("heavy") == paper_params("heavy")
+    # only the potential-energy shape depends on the bore ratio; the stage skips the others
+    assert sc._bore_matters("potential-energy", 0.3)
+    assert not sc._bore_matters("rectangular", 0.3) and not sc._bore_matters("constant", 0.3)

@@ -1,9 +1,9 @@
 """Generate notebooks/01_validation.ipynb (Figs. 2, 3, single-pair stiffness, Fig. 5, parameter
 identification, reproduction scorecard).
 
-    python /tmp/make_01.py            # write the notebook without outputs (keeps the stored output of the
+    python tools/make_notebook_01.py            # write the notebook without outputs (keeps the stored output of the
                                       # last cell when its source is unchanged)
-    python /tmp/make_01.py --record   # also run it in quick mode and store the last cell's output
+    python tools/make_notebook_01.py --record   # also run it in quick mode and store the last cell's output
 """
 import argparse
 import copy
@@ -16,7 +16,7 @@ import textwrap
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-ROOT = "/work/main"
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PATH = os.path.join(ROOT, "notebooks", "01_validation.ipynb")
 CHECK = "#NBVAL_CHECK_OUTPUT"
 
