@@ -3,7 +3,8 @@
 Measured in one run, on the same machine state, so the ratios are meaningful:
 
 (a) scipy ``solve_ivp`` RK45 at rtol 1e-6 over whole trajectories of the paper's light-load Omega sweep (the
-    straightforward approach: one call, the Python right-hand side ``model.rhs``), its time per
+    straightforward approach: one call over the run, a lean Python right-hand side with table look-up of the
+    coefficients, ``_baseline_rhs``), its time per
     trajectory-period and the error of its Poincare points against a tight reference (``simulate`` with the
     reference method: DOP853, rtol 1e-10, segmented at every jump and kink);
 (b) the wall time of a 1000-point Omega sweep (light load, 0.05 <= Omega <= 2.2, 500 transient + 200
@@ -23,7 +24,7 @@ from scipy.integrate import solve_ivp
 
 from . import kernels as _k
 from .integrate import simulate
-from .model import paper_params, rhs
+from .model import coefficients, paper_params
 from .sweeps import sweep
 
 #: Trajectories of (a): periodic orbits of the light-load Omega sweep (no impact, single-sided P2, P5).
@@ -34,14 +35,38 @@ SWEEP_POINTS = 1000
 SWEEP_RANGE = (0.05, 2.2)
 
 
+#: Coefficient table points per mesh period for the solve_ivp baseline's right-hand side.
+BASELINE_TABLE = 4096
+
+
+def _baseline_rhs(params):
+    """A lean Python right-hand side of eq. (17) for the solve_ivp baseline: K(u) and D(u) by np.interp
+    from a table of ``model.coefficients`` on BASELINE_TABLE points per mesh period (no quadrature, no
+    per-call model evaluation), forcing and backlash with ``math``: what a careful user would write."""
+    import math
+
+    ug = np.arange(BASELINE_TABLE + 1) / BASELINE_TABLE
+    Kt, Dt = coefficients(params, np.minimum(ug, 1.0 - 1e-12))
+    Om, b, z2, Fm, A, ph = params.Omega, params.b, 2 * params.zeta, params.Fm, params.Fa * params.Omega**2, params.phi
+    c = Om / (2 * math.pi)
+
+    def f(t, y):
+        x, v = y
+        u = (t * c) % 1.0
+        fx = x - b if x > b else (x + b if x < -b else 0.0)
+        return (v, Fm + A * math.cos(Om * t + ph) - z2 * np.interp(u, ug, Dt) * v - np.interp(u, ug, Kt) * fx)
+    return f
+
+
 def _rk45(params, transient, periods):
-    """solve_ivp RK45, rtol 1e-6 (atol 1e-9), one call over the whole run; Poincare points by dense output."""
+    """solve_ivp RK45, rtol 1e-6 (atol 1e-9), one call over the whole run with ``_baseline_rhs``; Poincare
+    points from the dense output at the strobe times."""
     T = 2 * np.pi / params.Omega
     t_end = (transient + periods) * T
     tp = (transient + np.arange(periods)) * T
+    f = _baseline_rhs(params)
     t0 = time.perf_counter()
-    sol = solve_ivp(lambda t, y: rhs(t, y, params), (0.0, t_end), [0.0, 0.0], method="RK45", rtol=1e-6,
-                    atol=1e-9, t_eval=tp)
+    sol = solve_ivp(f, (0.0, t_end), [0.0, 0.0], method="RK45", rtol=1e-6, atol=1e-9, t_eval=tp)
     dt = time.perf_counter() - t0
     return sol.y.T, dt
 

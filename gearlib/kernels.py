@@ -218,16 +218,34 @@ def _bisect(x0, x1, d0, d1, lo, hi, target):
     return s
 
 
+@njit(cache=True, inline="always")
+def _piece_root(x0, x1, d0, d1, lo, hi, b, smin):
+    """Smallest crossing of +-b on a monotone piece [lo, hi] of the Hermite cubic beyond smin; -1 if none."""
+    if hi <= smin:
+        return -1.0
+    lo = max(lo, smin)
+    ylo = _herm(x0, x1, d0, d1, lo)
+    yhi = _herm(x0, x1, d0, d1, hi)
+    best = -1.0
+    if (ylo - b) * (yhi - b) < 0.0:
+        best = _bisect(x0, x1, d0, d1, lo, hi, b)
+    if (ylo + b) * (yhi + b) < 0.0:
+        s = _bisect(x0, x1, d0, d1, lo, hi, -b)
+        if best < 0.0 or s < best:
+            best = s
+    return best if best > smin else -1.0
+
+
 @njit(cache=True)
 def _first_crossing(x0, x1, d0, d1, b, smin):
-    """Smallest s in (smin, 1] where the Hermite cubic crosses +b or -b; -1 if none. Also its extrema."""
+    """(s, e1, e2): the smallest s in (smin, 1] where the Hermite cubic crosses +b or -b (-1 if none), and
+    the cubic's critical points inside (0, 1) in increasing order (-1 where absent)."""
     # critical points of the cubic: H'(s) = A s^2 + B s + C
     A = 6.0 * x0 + 3.0 * d0 - 6.0 * x1 + 3.0 * d1
     B = -6.0 * x0 - 4.0 * d0 + 6.0 * x1 - 2.0 * d1
     C = d0
-    pts = np.empty(4)
-    pts[0] = 0.0
-    n = 1
+    e1 = -1.0
+    e2 = -1.0
     if abs(A) > 1e-300:
         disc = B * B - 4.0 * A * C
         if disc >= 0.0:
@@ -237,35 +255,38 @@ def _first_crossing(x0, x1, d0, d1, b, smin):
             if s1 > s2:
                 s1, s2 = s2, s1
             if 0.0 < s1 < 1.0:
-                pts[n] = s1
-                n += 1
+                e1 = s1
             if 0.0 < s2 < 1.0:
-                pts[n] = s2
-                n += 1
+                if e1 < 0.0:
+                    e1 = s2
+                else:
+                    e2 = s2
     elif abs(B) > 1e-300:
         s1 = -C / B
         if 0.0 < s1 < 1.0:
-            pts[n] = s1
-            n += 1
-    pts[n] = 1.0
-    n += 1
-    best = -1.0
-    for k in range(n - 1):
-        lo = pts[k]
-        hi = pts[k + 1]
-        if hi <= smin:
-            continue
-        lo = max(lo, smin)
-        ylo = _herm(x0, x1, d0, d1, lo)
-        yhi = _herm(x0, x1, d0, d1, hi)
-        for target in (b, -b):
-            if (ylo - target) * (yhi - target) < 0.0:
-                s = _bisect(x0, x1, d0, d1, lo, hi, target)
-                if s > smin and (best < 0.0 or s < best):
-                    best = s
-        if best >= 0.0:
-            return best, pts, n
-    return best, pts, n
+            e1 = s1
+    lo = 0.0
+    if e1 >= 0.0:
+        s = _piece_root(x0, x1, d0, d1, lo, e1, b, smin)
+        if s >= 0.0:
+            return s, e1, e2
+        lo = e1
+    if e2 >= 0.0:
+        s = _piece_root(x0, x1, d0, d1, lo, e2, b, smin)
+        if s >= 0.0:
+            return s, e1, e2
+        lo = e2
+    return _piece_root(x0, x1, d0, d1, lo, 1.0, b, smin), e1, e2
+
+
+@njit(cache=True, inline="always")
+def _may_cross(xx, xn, vv, vn, h, bb):
+    """True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
+    (a turning point) within a conservative distance 2 h (|v0| + |v1|) of +-b (the cubic Hermite
+    interpolant cannot move further than that from its end)."""
+    ax = abs(xn)
+    return (((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb))
+            or (vv * vn <= 0.0 and abs(ax - bb) <= 2.0 * h * (abs(vv) + abs(vn))))
 
 
 @njit(cache=True)
@@ -283,12 +304,18 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
         else:
             xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
         span = (1.0 - ta) * h
+        if it > 0 and not _may_cross(x, xn, v, vn, span, b):
+            return xn, vn, dxn, dvn  # the rest of the step stays in one region: nothing more to locate
         d0 = span * v
         d1 = span * vn
-        s, pts, n = _first_crossing(x, xn, d0, d1, b, 1e-9)
+        s, e1, e2 = _first_crossing(x, xn, d0, d1, b, 1e-9)
         if s < 0.0 or s >= 1.0 - 1e-12:
-            for k in range(1, n - 1):
-                y = _herm(x, xn, d0, d1, pts[k])
+            if e1 >= 0.0:
+                y = _herm(x, xn, d0, d1, e1)
+                ext[0] = min(ext[0], y)
+                ext[1] = max(ext[1], y)
+            if e2 >= 0.0:
+                y = _herm(x, xn, d0, d1, e2)
                 ext[0] = min(ext[0], y)
                 ext[1] = max(ext[1], y)
             return xn, vn, dxn, dvn
@@ -321,16 +348,6 @@ def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C
     k4 = g1 - zz * D1 * v4 - K1 * _f(x4, bb)
     hs = h * (1.0 / 6.0)
     return xx + hs * (vv + 2.0 * (v2 + v3) + v4), vv + hs * (k1 + 2.0 * (k2 + k3) + k4), k1
-
-
-@njit(cache=True, inline="always")
-def _may_cross(xx, xn, vv, vn, h, bb):
-    """True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
-    (a turning point) within a conservative distance 2 h (|v0| + |v1|) of +-b (the cubic Hermite
-    interpolant cannot move further than that from its end)."""
-    ax = abs(xn)
-    return (((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb))
-            or (vv * vn <= 0.0 and abs(ax - bb) <= 2.0 * h * (abs(vv) + abs(vn))))
 
 
 # ----------------------------------------------------------------------------- the sweep kernel

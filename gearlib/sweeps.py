@@ -72,6 +72,7 @@ def _run(plist, x0, v0, transient, record, S, Q, n_series):
         groups.setdefault((p.gear, p.stiffness, p.friction, p.damping, p.mu), []).append(i)
     for idx in groups.values():
         idx = np.asarray(idx)
+        chunk = _k.chunk_size(idx.size, _k.numba_threads())
         grid, K, D, C, Sn = step_tables(plist[idx[0]], S)
         sj, sth = _k.sample_positions(grid, Q)
         T, z2, Fm, Ac, As, b = point_arrays([plist[i] for i in idx])
@@ -81,7 +82,7 @@ def _run(plist, x0, v0, transient, record, S, Q, n_series):
         sX = np.full((n, n_series * Q), np.nan); sV = np.full((n, n_series * Q), np.nan)
         _k.run_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
                       grid, K, D, C, Sn, transient, record, sj, sth, n_series, pX, pV, ext, st, fin, sX, sV,
-                      _k.chunk_size(n, _k.numba_threads()))
+                      chunk)
         out["pX"][idx], out["pV"][idx], out["ext"][idx] = pX, pV, ext
         out["status"][idx], out["final"][idx], out["sX"][idx], out["sV"][idx] = st, fin, sX, sV
     return out
