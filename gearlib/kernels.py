@@ -95,8 +95,9 @@ def sample_positions(grid, samples_per_period):
 # ----------------------------------------------------------------------------- scalar building blocks
 @njit(cache=True, inline="always")
 def _f(x, b):
-    """Backlash function f(X) (paper eq. 16), branch-free."""
-    return max(x - b, 0.0) + min(x + b, 0.0)
+    """Backlash function f(X) (paper eq. 16), branch-free: X - clip(X, -b, b), which is X - b above b,
+    X + b below -b and exactly 0 inside (the same IEEE results as the three-branch form)."""
+    return x - max(-b, min(x, b))
 
 
 @njit(cache=True, inline="always")
