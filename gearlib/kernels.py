@@ -453,8 +453,14 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         cand[p] = cc
                         ncand += cc
                 if ncand > 0:  # scalar path: locate crossings and split those steps
+                    found = 0
                     for p in range(n):
-                        if not cand[p] or dead[p]:
+                        if found == ncand:
+                            break  # every candidate of this step handled
+                        if not cand[p]:
+                            continue
+                        found += 1
+                        if dead[p]:
                             continue
                         P_ = lo + p
                         ext[0] = np.inf
