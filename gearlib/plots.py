@@ -140,6 +140,14 @@ def new_figure(figsize=(6.4, 4.0), layout="constrained", **kwargs) -> Figure:
     return fig
 
 
+
+def _figure_axes(ax, figsize):
+    """(figure, axes): a new Agg figure with one axes, or the given axes and its figure."""
+    if ax is None:
+        fig = new_figure(figsize=figsize)
+        return fig, fig.add_subplot()
+    return ax.figure, ax
+
 def save(fig: Figure, path_without_ext, formats=("png", "pdf"), dpi=150, close=True):
     """``save(fig, path_without_ext, formats=("png", "pdf"), dpi=150, close=True) -> list[str]``.
 
@@ -493,11 +501,7 @@ def bifurcation(ds, param=None, color_by=None, ax=None, markersize=0.3, impact=N
 
     ok = np.isfinite(xs) & np.isfinite(ys)
     with style():
-        if ax is None:
-            fig = new_figure(figsize=figsize)
-            ax = fig.add_subplot()
-        else:
-            fig = ax.figure
+        fig, ax = _figure_axes(ax, figsize)
         common = dict(ls="none", marker="o", ms=markersize, mew=markersize * 0.6,
                       rasterized=rasterized)
         if states is None:
@@ -612,11 +616,7 @@ def stiffness_sketch(u, pair_k, mesh_k=None, labels=None, figsize=(6.4, 3.0), ax
     styles = ["-", "--", "-.", ":"]
     colors = ["#1f5fa8", "#e08a12", "#2a9d4b", "#8e44ad"]
     with style():
-        if ax is None:
-            fig = new_figure(figsize=figsize)
-            ax = fig.add_subplot()
-        else:
-            fig = ax.figure
+        fig, ax = _figure_axes(ax, figsize)
         for i, k in enumerate(pair_k):
             k = np.where(k > 0, k, np.nan)  # out of contact: leave the line open (as in Fig. 2)
             ax.plot(u, k, ls=styles[i % 4], color=colors[i % 4], lw=1.0, label=labels[i])
@@ -691,11 +691,7 @@ def _tau_y(obj, field):
 
 def _overlay(curves, field, ylabel, n_periods, zero_line, figsize, ax, lw):
     with style():
-        if ax is None:
-            fig = new_figure(figsize=figsize)
-            ax = fig.add_subplot()
-        else:
-            fig = ax.figure
+        fig, ax = _figure_axes(ax, figsize)
         if zero_line:
             ax.axhline(0.0, color=_ZERO, lw=0.7, ls="--", zorder=0)
         lo, hi = np.inf, -np.inf
@@ -799,11 +795,7 @@ def parameter_map(values_x, values_y, labels_2d, param_x="Omega", param_y="zeta"
     codes = np.vectorize(lambda v: index[v], otypes=[float])(lab)
 
     with style():
-        if ax is None:
-            fig = new_figure(figsize=figsize)
-            ax = fig.add_subplot()
-        else:
-            fig = ax.figure
+        fig, ax = _figure_axes(ax, figsize)
         cmap = mpl.colors.ListedColormap(cols)
         norm = mpl.colors.BoundaryNorm(np.arange(len(categories) + 1) - 0.5, len(categories))
         ax.pcolormesh(_edges(vx), _edges(vy), codes.T, cmap=cmap, norm=norm, shading="flat",
