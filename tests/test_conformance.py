@@ -68,3 +68,17 @@ def test_deterministic(stiffness):
     a = gl.simulate(p, 50, 20, method="fast")
     b = gl.simulate(p, 50, 20, method="fast")
     assert np.array_equal(a.poincare, b.poincare) and np.array_equal(a.X, b.X)
+
+
+def test_high_contact_ratio_gear_three_pairs():
+    """eps in (2, 3): three pairs share the load; both integrators agree on an impacting orbit."""
+    g = gl.GearPair(z1=60, z2=60, pressure_angle_deg=14.5, module_mm=3.0)
+    assert 2 < g.contact_ratio < 3 and g.n_pairs == 3
+    p = gl.paper_params("light", gear=g, Omega=1.1)
+    K, D = coefficients(p, U)
+    assert K.min() > 0 and np.allclose(D, 1.0 + 0.0 * D, atol=p.mu)
+    warm = gl.simulate(p, 200, 1, method="fast")
+    x0, v0 = warm.final_state
+    fast = gl.simulate(p, 0, 4, method="fast", x0=x0, v0=v0)
+    ref = gl.simulate(p, 0, 4, method="reference", x0=x0, v0=v0)
+    assert np.max(np.abs(fast.poincare - ref.poincare)) / (ref.x_max - ref.x_min) < 1e-6
