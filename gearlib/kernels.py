@@ -130,6 +130,8 @@ def _herm(x0, x1, d0, d1, s):
 def _rot(c0, s0, d):
     """(cos(a + d), sin(a + d)) from (cos a, sin a) = (c0, s0): Taylor series of cos d, sin d for |d| < 0.25
     (error below 1e-18), math.cos / math.sin otherwise."""
+    if d == 0.0:
+        return c0, s0
     if abs(d) < 0.25:
         d2 = d * d
         cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0)))))
@@ -147,12 +149,19 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
     step-start phase)."""
     hs = (tb - ta) * h
     tm = 0.5 * (ta + tb)
-    Km = _q3(K[j, 0], K[j, 1], K[j, 2], tm)
-    Dm = _q3(D[j, 0], D[j, 1], D[j, 2], tm)
-    Ka = _q3(K[j, 0], K[j, 1], K[j, 2], ta)
-    Da = _q3(D[j, 0], D[j, 1], D[j, 2], ta)
-    Kb = _q3(K[j, 0], K[j, 1], K[j, 2], tb)
-    Db = _q3(D[j, 0], D[j, 1], D[j, 2], tb)
+    # the quadratic through the three table values in power form: c0 + t (c1 + t c2)
+    k0 = K[j, 0]
+    k1 = -3.0 * K[j, 0] + 4.0 * K[j, 1] - K[j, 2]
+    k2 = 2.0 * K[j, 0] - 4.0 * K[j, 1] + 2.0 * K[j, 2]
+    q0 = D[j, 0]
+    q1 = -3.0 * D[j, 0] + 4.0 * D[j, 1] - D[j, 2]
+    q2 = 2.0 * D[j, 0] - 4.0 * D[j, 1] + 2.0 * D[j, 2]
+    Km = k0 + tm * (k1 + tm * k2)
+    Dm = q0 + tm * (q1 + tm * q2)
+    Ka = k0 + ta * (k1 + ta * k2)
+    Da = q0 + ta * (q1 + ta * q2)
+    Kb = k0 + tb * (k1 + tb * k2)
+    Db = q0 + tb * (q1 + tb * q2)
     w = 2.0 * math.pi * du
     ca, sa = _rot(C[j, 0], Sn[j, 0], w * ta)
     cm, sm = _rot(C[j, 0], Sn[j, 0], w * tm)
