@@ -49,12 +49,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import kernels as _k
 from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, PERIOD_RTOL_LOOSE, _decide, detect_period,
                        impact_state)
-from .integrate import lyapunov_many, point_arrays, step_tables
+from .integrate import lyapunov_many
 from .geometry import paper_gear
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
+from .sweeps import run_batch
 from .stiffness import STIFFNESS_MODELS
 
 __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "Resolution", "PUBLICATION", "QUICK", "INITIAL_STATES",
@@ -247,8 +247,9 @@ def _label(pts, lle):
 
 
 class _Fields:
-    """The per-point fields ``integrate.point_arrays`` reads, for a base Params with one field replaced."""
-    __slots__ = ("Omega", "zeta", "b", "Fm", "Fa", "phi")
+    """The fields the sweep kernel reads (per point: ``integrate.point_arrays``; per table group:
+    ``integrate.step_tables``), for a base Params with one field replaced."""
+    __slots__ = ("Omega", "zeta", "b", "Fm", "Fa", "phi", "gear", "stiffness", "friction", "damping", "mu")
 
     def __init__(self, base, name, value):
         for f in self.__slots__:
@@ -296,29 +297,11 @@ class _Engine:
         self.pending = {}
         P = len(keys)
         fields = [_Fields(*k[0]) for k in keys]
-        pX = np.full((P, res.record), np.nan)
-        pV = np.full((P, res.record), np.nan)
-        ext = np.full((P, 4), np.nan)
-        status = np.zeros(P, np.int64)
-        final = np.full((P, 2), np.nan)
-        groups = {}
-        for i, key in enumerate(keys):
-            p = key[0][0]
-            groups.setdefault((p.gear, p.stiffness, p.friction, p.damping, p.mu), []).append(i)
         S = res.steps_per_period
-        for gk, idx in groups.items():
-            idx = np.asarray(idx)
-            grid, K, D, C, Sn = step_tables(keys[idx[0]][0][0], S)
-            sj, sth = _k.sample_positions(grid, 4)
-            T, z2, Fm, Ac, As, b = point_arrays([fields[i] for i in idx])
-            n = idx.size
-            gX = np.empty((n, res.record)); gV = np.empty((n, res.record)); ge = np.empty((n, 4))
-            gs = np.empty(n, np.int64); gf = np.empty((n, 2))
-            sX = np.empty((n, 0)); sV = np.empty((n, 0))
-            X0 = np.array([keys[i][1] for i in idx]); V0 = np.array([keys[i][2] for i in idx])
-            _k.run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, res.transient, res.record, sj, sth,
-                          0, gX, gV, ge, gs, gf, sX, sV, _k.chunk_size(n, _k.numba_threads()))
-            pX[idx], pV[idx], ext[idx], status[idx], final[idx] = gX, gV, ge, gs, gf
+        X0 = np.array([k[1] for k in keys])
+        V0 = np.array([k[2] for k in keys])
+        out = run_batch(fields, X0, V0, res.transient, res.record, S, 4, 0)
+        pX, pV, ext, status, final = out["pX"], out["pV"], out["ext"], out["status"], out["final"]
         # periods first; the Lyapunov exponent only where a motion label is needed and no period was found
         period = [None] * P
         lle_idx = []

@@ -59,8 +59,12 @@ def _check(name, values, start, keep):
     return values
 
 
-def _run(plist, x0, v0, transient, record, S, Q, n_series):
-    """Run the kernel on a list of Params sharing nothing in particular (grouped by tables)."""
+def run_batch(plist, x0, v0, transient, record, S, Q, n_series):
+    """run_batch(plist, x0, v0, transient, record, S, Q, n_series) -> dict of arrays
+
+    Run the sweep kernel on any list of points (Params, or objects with the same per-point fields and
+    table fields): grouped by shared coefficient tables, one parallel kernel call per group. Returns
+    pX, pV (P, record), ext (P, 4), status (P,), final (P, 2), sX, sV (P, n_series*Q)."""
     P = len(plist)
     out = {
         "pX": np.full((P, record), np.nan), "pV": np.full((P, record), np.nan),
@@ -127,7 +131,7 @@ def _execute(plist, transient, record, S, start, keep, x0, v0, series_periods, Q
         step = BATCH if bar is not None else P
         for lo in range(0, P, step):
             sl = slice(lo, min(P, lo + step))
-            parts.append((sl, _run(plist[sl], X0[sl], V0[sl], transient, record, S, Q, n_series)))
+            parts.append((sl, run_batch(plist[sl], X0[sl], V0[sl], transient, record, S, Q, n_series)))
             if bar is not None:
                 bar.update(sl.stop - sl.start)
         res = _merge(parts, P, record, n_series * Q)
@@ -136,7 +140,7 @@ def _execute(plist, transient, record, S, start, keep, x0, v0, series_periods, Q
         parts = []
         x, v = float(x0), float(v0)
         for i in order:
-            r = _run([plist[i]], np.array([x]), np.array([v]), transient, record, S, Q, n_series)
+            r = run_batch([plist[i]], np.array([x]), np.array([v]), transient, record, S, Q, n_series)
             parts.append((slice(i, i + 1), r))
             if r["status"][0] == 0:
                 x, v = r["final"][0]
