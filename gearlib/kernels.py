@@ -107,17 +107,6 @@ def _df(x, b):
 
 
 @njit(cache=True, inline="always")
-def _region(x, b):
-    return (1 if x > b else 0) - (1 if x < -b else 0)
-
-
-@njit(cache=True, inline="always")
-def _q3(c0, cm, c1, t):
-    """Quadratic through (0, c0), (1/2, cm), (1, c1) evaluated at t."""
-    return c0 * (1.0 - t) * (1.0 - 2.0 * t) + cm * 4.0 * t * (1.0 - t) + c1 * t * (2.0 * t - 1.0)
-
-
-@njit(cache=True, inline="always")
 def _herm(x0, x1, d0, d1, s):
     """Cubic Hermite on s in [0,1] with values x0, x1 and (scaled) slopes d0, d1."""
     s2 = s * s
