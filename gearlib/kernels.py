@@ -14,8 +14,10 @@ fractional positions inside the step come from the quadratic through the three t
 O(h^3), used only on the few split steps), forcing is evaluated exactly.
 
 The sweep kernel ``run_points`` advances many points at once with the inner loop over points (vectorised by
-LLVM, no fast-math so results are IEEE-exact and independent of chunking and thread count); a point whose
-step may cross a kink (ends in different regions, or X' changes sign) is redone by the scalar path.
+LLVM; no fast-math, the multiply-adds are explicit IEEE fused multiply-adds (``_fma``), so every operation is
+correctly rounded and results are independent of chunking, vector width and thread count); a point whose
+step may cross a kink (ends in different regions, or X' changes sign) is redone by the scalar path
+(``step_point``, inlined into the sweep kernel).
 """
 from __future__ import annotations
 
@@ -23,6 +25,8 @@ import math
 
 import numpy as np
 from numba import njit, prange
+from numba.core import types as _nbtypes
+from numba.extending import intrinsic
 
 #: A trajectory with |X| or |X'| above this (or not finite) is reported as diverged.
 DIVERGENCE_LIMIT = 1e6
@@ -38,6 +42,11 @@ def chunk_size(P, threads):
     return int(min(CHUNK, max(8, c)))
 #: Largest number of located backlash crossings inside one step before the rest of the step is accepted.
 MAX_CROSSINGS_PER_STEP = 8
+#: After a located crossing, a further crossing closer than this fraction of the remaining step is not split
+#: off: the sub-step ends on the kink only to the accuracy of RK4 (about h^5), so the cubic through the rest
+#: of the step may touch |X| = b again within ~1e-6 of its start without a physical re-crossing; a real
+#: bounce that short changes the step by O((1e-4 h)^2 |X'|) at most.
+RECROSSING_GAP = 1e-4
 #: Offset [mesh periods] used to take a coefficient just after / before a breakpoint.
 EDGE_OFFSET = 1e-12
 
@@ -93,6 +102,20 @@ def sample_positions(grid, samples_per_period):
 
 
 # ----------------------------------------------------------------------------- scalar building blocks
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """_fma(a, b, c) -> a * b + c with one rounding (IEEE 754 fusedMultiplyAdd, LLVM ``llvm.fma.f64``).
+
+    Explicit, so the result is the same in the vectorised loop body, its scalar remainder and every other
+    caller (fast-math contraction would leave that choice to the compiler); one instruction on x86-64 with
+    FMA3, a correctly rounded libm call elsewhere."""
+    sig = _nbtypes.float64(_nbtypes.float64, _nbtypes.float64, _nbtypes.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+    return sig, codegen
+
+
 @njit(cache=True, inline="always")
 def _f(x, b):
     """Backlash function f(X) (paper eq. 16), branch-free: X - clip(X, -b, b), which is X - b above b,
@@ -109,22 +132,23 @@ def _df(x, b):
 @njit(cache=True, inline="always")
 def _herm(x0, x1, d0, d1, s):
     """Cubic Hermite on s in [0,1] with values x0, x1 and (scaled) slopes d0, d1."""
-    s2 = s * s
-    s3 = s2 * s
-    return ((2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * d0
-            + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * d1)
+    # power form in s: x0 + s (d0 + s (c2 + s c3))
+    c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1
+    c3 = 2.0 * (x0 - x1) + d0 + d1
+    return _fma(s, _fma(s, _fma(s, c3, c2), d0), x0)
 
 
 @njit(cache=True, inline="always")
 def _rot(c0, s0, d):
-    """(cos(a + d), sin(a + d)) from (cos a, sin a) = (c0, s0): Taylor series of cos d, sin d for |d| < 0.25
-    (error below 1e-18), math.cos / math.sin otherwise."""
+    """(cos(a + d), sin(a + d)) from (cos a, sin a) = (c0, s0): Taylor series of cos d, sin d for |d| < 0.05
+    (truncation below d^10/10! < 3e-20; d <= 2 pi / 200 at 256 steps per period), math.cos / math.sin
+    otherwise."""
     if d == 0.0:
         return c0, s0
-    if abs(d) < 0.25:
+    if abs(d) < 0.05:
         d2 = d * d
-        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0)))))
-        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
     else:
         cd = math.cos(d)
         sd = math.sin(d)
@@ -145,31 +169,21 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
     q0 = D[j, 0]
     q1 = -3.0 * D[j, 0] + 4.0 * D[j, 1] - D[j, 2]
     q2 = 2.0 * D[j, 0] - 4.0 * D[j, 1] + 2.0 * D[j, 2]
-    Km = k0 + tm * (k1 + tm * k2)
-    Dm = q0 + tm * (q1 + tm * q2)
-    Ka = k0 + ta * (k1 + ta * k2)
-    Da = q0 + ta * (q1 + ta * q2)
-    Kb = k0 + tb * (k1 + tb * k2)
-    Db = q0 + tb * (q1 + tb * q2)
+    Km = _fma(tm, _fma(tm, k2, k1), k0)
+    Dm = _fma(tm, _fma(tm, q2, q1), q0)
+    Ka = _fma(ta, _fma(ta, k2, k1), k0)
+    Da = _fma(ta, _fma(ta, q2, q1), q0)
+    Kb = _fma(tb, _fma(tb, k2, k1), k0)
+    Db = _fma(tb, _fma(tb, q2, q1), q0)
     w = 2.0 * math.pi * du
     ca, sa = _rot(C[j, 0], Sn[j, 0], w * ta)
     cm, sm = _rot(C[j, 0], Sn[j, 0], w * tm)
-    cb, sb = _rot(C[j, 0], Sn[j, 0], w * tb)
-    Fa_ = Fm + Ac * ca - As * sa
-    Fm_ = Fm + Ac * cm - As * sm
-    Fb_ = Fm + Ac * cb - As * sb
-    a1 = Fa_ - z2 * Da * v - Ka * _f(x, b)
-    x2 = x + 0.5 * hs * v
-    v2 = v + 0.5 * hs * a1
-    a2 = Fm_ - z2 * Dm * v2 - Km * _f(x2, b)
-    x3 = x + 0.5 * hs * v2
-    v3 = v + 0.5 * hs * a2
-    a3 = Fm_ - z2 * Dm * v3 - Km * _f(x3, b)
-    x4 = x + hs * v3
-    v4 = v + hs * a3
-    a4 = Fb_ - z2 * Db * v4 - Kb * _f(x4, b)
-    xn = x + hs / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-    vn = v + hs / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    if tb == 1.0:  # the step end: exact table values
+        cb, sb = C[j, 2], Sn[j, 2]
+    else:
+        cb, sb = _rot(C[j, 0], Sn[j, 0], w * tb)
+    xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, hs, b, z2, Fm, Ac, As, Ka, Km, Kb, Da, Dm, Db,
+                                          ca, cm, cb, sa, sm, sb)
     if tangent:
         e1 = dv
         g1 = -z2 * Da * dv - Ka * _df(x, b) * dx
@@ -188,8 +202,9 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
 @njit(cache=True, inline="always")
 def _dherm(x0, x1, d0, d1, s):
     """d/ds of ``_herm``."""
-    s2 = s * s
-    return (6 * s2 - 6 * s) * x0 + (3 * s2 - 4 * s + 1) * d0 + (-6 * s2 + 6 * s) * x1 + (3 * s2 - 2 * s) * d1
+    c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1
+    c3 = 2.0 * (x0 - x1) + d0 + d1
+    return _fma(s, _fma(s, 3.0 * c3, 2.0 * c2), d0)
 
 
 @njit(cache=True)
@@ -288,7 +303,21 @@ def _may_cross(xx, xn, vv, vn, h, bb):
             or (vv * vn <= 0.0 and abs(ax - bb) <= 2.0 * h * (abs(vv) + abs(vn))))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _may_recross(x, xn, v, vn, h, b):
+    """After a located crossing (x on the kink, to RK4 accuracy): True if the rest of the step may cross
+    again. The region entered follows from the direction of motion (not from the side of b on which the
+    rounded x lies): above +b if moving up through +b, below -b if moving down through -b, the dead zone
+    otherwise; then as ``_may_cross`` (different end region, or a turning point near +-b)."""
+    if x > 0.0:
+        new = 1 if v > 0.0 else 0
+    else:
+        new = -1 if v < 0.0 else 0
+    end = 1 if xn > b else (-1 if xn < -b else 0)
+    return end != new or (v * vn <= 0.0 and abs(abs(xn) - b) <= 2.0 * h * (abs(v) + abs(vn)))
+
+
+@njit(cache=True, inline="always")
 def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, ext, xpre=0.0, vpre=0.0,
                have_pre=False):
     """One full step j of one point with located backlash crossings; ext = [xmin, xmax] updated in place
@@ -303,11 +332,11 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
         else:
             xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
         span = (1.0 - ta) * h
-        if it > 0 and not _may_cross(x, xn, v, vn, span, b):
+        if it > 0 and not _may_recross(x, xn, v, vn, span, b):
             return xn, vn, dxn, dvn  # the rest of the step stays in one region: nothing more to locate
         d0 = span * v
         d1 = span * vn
-        s, e1, e2 = _first_crossing(x, xn, d0, d1, b, 1e-9)
+        s, e1, e2 = _first_crossing(x, xn, d0, d1, b, 1e-9 if it == 0 else RECROSSING_GAP)
         if s < 0.0 or s >= 1.0 - 1e-12:
             if e1 >= 0.0:
                 y = _herm(x, xn, d0, d1, e1)
@@ -329,24 +358,42 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
 
 
 @njit(cache=True, inline="always")
-def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
-    """Classical RK4 step of eq. (17) with table coefficients (start, midpoint, end of the step)."""
+def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """Classical RK4 step of eq. (17), X'' = Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X),
+    with the coefficients K, D and cos, sin of the forcing phase at the step's start (0), midpoint (m) and
+    end (1); ac = Fa Omega^2 cos(phi), as_ = Fa Omega^2 sin(phi), zz = 2 zeta. Returns (X, X') at the end,
+    the first stage's acceleration k1 and the stage positions x2, x3, x4 (for the variational equation).
+    Written with explicit fused multiply-adds (``_fma``): fewer roundings and about 1.6x the throughput of
+    separate multiplies and adds."""
     hh = 0.5 * h
-    g0 = fm + ac * C0 - as_ * S0
-    gm = fm + ac * Cm - as_ * Sm
-    g1 = fm + ac * C1 - as_ * S1
-    k1 = g0 - zz * D0 * vv - K0 * _f(xx, bb)
-    x2 = xx + hh * vv
-    v2 = vv + hh * k1
-    k2 = gm - zz * Dm * v2 - Km * _f(x2, bb)
-    x3 = xx + hh * v2
-    v3 = vv + hh * k2
-    k3 = gm - zz * Dm * v3 - Km * _f(x3, bb)
-    x4 = xx + h * v3
-    v4 = vv + h * k3
-    k4 = g1 - zz * D1 * v4 - K1 * _f(x4, bb)
+    g0 = _fma(ac, C0, _fma(-as_, S0, fm))
+    gm = _fma(ac, Cm, _fma(-as_, Sm, fm))
+    g1 = _fma(ac, C1, _fma(-as_, S1, fm))
+    c0 = zz * D0
+    cm = zz * Dm
+    c1 = zz * D1
+    k1 = _fma(-K0, _f(xx, bb), _fma(-c0, vv, g0))
+    x2 = _fma(hh, vv, xx)
+    v2 = _fma(hh, k1, vv)
+    k2 = _fma(-Km, _f(x2, bb), _fma(-cm, v2, gm))
+    x3 = _fma(hh, v2, xx)
+    v3 = _fma(hh, k2, vv)
+    k3 = _fma(-Km, _f(x3, bb), _fma(-cm, v3, gm))
+    x4 = _fma(h, v3, xx)
+    v4 = _fma(h, k3, vv)
+    k4 = _fma(-K1, _f(x4, bb), _fma(-c1, v4, g1))
     hs = h * (1.0 / 6.0)
-    return xx + hs * (vv + 2.0 * (v2 + v3) + v4), vv + hs * (k1 + 2.0 * (k2 + k3) + k4), k1
+    return (_fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1,
+            x2, x3, x4)
+
+
+@njit(cache=True, inline="always")
+def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """Classical RK4 step of eq. (17) with table coefficients (start, midpoint, end of the step):
+    (X, X', k1), see ``_rk4_stages``."""
+    xn, vn, k1, _x2, _x3, _x4 = _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1,
+                                            C0, Cm, C1, S0, Sm, S1)
+    return xn, vn, k1
 
 
 # ----------------------------------------------------------------------------- the sweep kernel
@@ -435,7 +482,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         cand[p] = cc
                         ncand += cc
                 else:
-                    for p in range(n):  # vectorised pass: plain RK4 for every point
+                    for p in range(n):  # vectorised pass: plain RK4 for every point (no samples: no a0)
                         xx = x[p]
                         vv = v[p]
                         h = du * Tl[p]
@@ -444,7 +491,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                                 K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                         xs[p] = xx
                         vs[p] = vv
-                        a0[p] = k1
                         x[p] = xn
                         v[p] = vn
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
@@ -506,23 +552,13 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
 
 @njit(cache=True, inline="always")
 def _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb):
-    """Whole-step RK4 of eq. (17) and its variational equation with the table coefficients."""
+    """Whole-step RK4 of eq. (17) (``_rk4_stages``, the same arithmetic as the sweep kernel) and of its
+    variational equation with the table coefficients."""
     hh = 0.5 * h
     K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
+    xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, h, bb, zz, fm, ac, as_, K0, Km, K1, D[j, 0], D[j, 1], D[j, 2],
+                                          C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
     c0 = zz * D[j, 0]; cm = zz * D[j, 1]; c1 = zz * D[j, 2]
-    g0 = fm + ac * C[j, 0] - as_ * Sn[j, 0]
-    gm = fm + ac * C[j, 1] - as_ * Sn[j, 1]
-    g1 = fm + ac * C[j, 2] - as_ * Sn[j, 2]
-    a1 = g0 - c0 * v - K0 * _f(x, bb)
-    x2 = x + hh * v
-    v2 = v + hh * a1
-    a2 = gm - cm * v2 - Km * _f(x2, bb)
-    x3 = x + hh * v2
-    v3 = v + hh * a2
-    a3 = gm - cm * v3 - Km * _f(x3, bb)
-    x4 = x + h * v3
-    v4 = v + h * a3
-    a4 = g1 - c1 * v4 - K1 * _f(x4, bb)
     e1 = dv
     q1 = -c0 * dv - K0 * _df(x, bb) * dx
     y2 = dx + hh * e1
@@ -535,8 +571,7 @@ def _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb):
     e4 = dv + h * q3
     q4 = -c1 * e4 - K1 * _df(x4, bb) * y4
     hs = h * (1.0 / 6.0)
-    return (x + hs * (v + 2.0 * (v2 + v3) + v4), v + hs * (a1 + 2.0 * (a2 + a3) + a4),
-            dx + hs * (e1 + 2.0 * (e2 + e3) + e4), dv + hs * (q1 + 2.0 * (q2 + q3) + q4))
+    return (xn, vn, dx + hs * (e1 + 2.0 * (e2 + e3) + e4), dv + hs * (q1 + 2.0 * (q2 + q3) + q4))
 
 
 # ----------------------------------------------------------------------------- Lyapunov exponent

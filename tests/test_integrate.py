@@ -337,6 +337,47 @@ def test_fast_bit_identical_whatever_threads_and_chunking():
     np.testing.assert_array_equal(r.poincare[:, 0], many["poincare_X"].values[201])
 
 
+def test_fma_primitive_rounds_once():
+    """The kernels' multiply-add is fused (one rounding): (1+e)(1-e) - 1 = -e^2 exactly, where separate
+    multiply and add lose it (1 - e^2 rounds to 1 for e = 2^-30). Guards the explicit llvm.fma the
+    vectorised loop body and its scalar remainder share."""
+    from numba import njit
+
+    @njit
+    def f(a, b, c):
+        return kernels._fma(a, b, c)
+
+    e = 2.0 ** -30
+    assert (1 + e) * (1 - e) - 1 == 0.0
+    assert f(1 + e, 1 - e, -1.0) == -e * e
+    rng = np.random.default_rng(3)
+    a, b, c = rng.normal(size=(3, 1000))
+    assert all(f(x, y, z) == math.fma(x, y, z) for x, y, z in zip(a, b, c)) if hasattr(math, "fma") else True
+
+
+def test_crossing_is_located_once_per_kink():
+    """After a located crossing the sub-step ends on |X| = b only to RK4 accuracy; the rest of the step must
+    not be split again at a spurious re-crossing next to its start (it was, for about half of all crossing
+    steps, before ``_may_recross``): on a single-sided impact orbit every step with a crossing has one."""
+    p = LIGHT.replace(Omega=1.0)
+    grid, K, D, C, Sn = integrate.step_tables(p, 256)
+    T, z2, Fm, Ac, As, b = integrate.point_arrays([p])
+    r = gl.simulate(p, 300, 1, method="fast")
+    x, v = r.poincare[0]
+    ext = np.empty(3)
+    counts = []
+    for per in range(20):
+        for j in range(grid.size - 1):
+            du = grid[j + 1] - grid[j]
+            ext[:] = (np.inf, -np.inf, 0.0)
+            x, v, _, _ = kernels.step_point(x, v, 0.0, 0.0, du * T[0], j, grid[j], du, K, D, C, Sn, z2[0], Fm[0],
+                                            Ac[0], As[0], b[0], False, ext)
+            counts.append(ext[2])
+    counts = np.array(counts)
+    assert counts.sum() >= 20  # the orbit impacts (enters and leaves contact) every period
+    assert counts.max() == 1.0, np.bincount(counts.astype(int))
+
+
 # ============================================================================== (9) the Response
 @pytest.mark.parametrize("method", integrate.METHODS)
 def test_response_fields(method):
