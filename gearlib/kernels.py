@@ -428,7 +428,9 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
         xs = np.empty(n)
         vs = np.empty(n)
         a0 = np.empty(n)
-        cand = np.zeros(n, np.bool_)
+        nw = (n + 7) // 8
+        cand = np.zeros(8 * nw, np.uint8)  # candidate flags, scanned 8 at a time through cw
+        cw = cand.view(np.uint64)
         dead = np.zeros(n, np.bool_)
         xmin = np.empty(n)
         xmax = np.empty(n)
@@ -458,7 +460,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 D0 = D[j, 0]; Dm = D[j, 1]; D1 = D[j, 2]
                 C0 = C[j, 0]; Cm = C[j, 1]; C1 = C[j, 2]
                 S0 = Sn[j, 0]; Sm = Sn[j, 1]; S1 = Sn[j, 2]
-                ncand = 0
+                anyc = False
                 if rec:
                     for p in range(n):  # vectorised pass: plain RK4 for every point, node extremes
                         xx = x[p]
@@ -480,7 +482,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         fmax[p] = max(fmax[p], max(fk, fk0))
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
                         cand[p] = cc
-                        ncand += cc
+                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
                 else:
                     for p in range(n):  # vectorised pass: plain RK4 for every point (no samples: no a0)
                         xx = x[p]
@@ -495,33 +497,29 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         v[p] = vn
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
                         cand[p] = cc
-                        ncand += cc
-                if ncand > 0:  # scalar path: locate crossings and split those steps
-                    found = 0
-                    for p in range(n):
-                        if found == ncand:
-                            break  # every candidate of this step handled
-                        if not cand[p]:
+                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
+                if anyc:  # scalar path: locate crossings and split those steps
+                    for w in range(nw):
+                        if cw[w] == 0:
                             continue
-                        found += 1
-                        if dead[p]:
-                            continue
-                        P_ = lo + p
-                        ext[0] = np.inf
-                        ext[1] = -np.inf
-                        xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, du * Tl[p], j, u0, du,
-                                                      K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
-                                                      x[p], v[p], True)
-                        x[p] = xn
-                        v[p] = vn
-                        fk = K1 * _f(xn, bl[p])
-                        xmin[p] = min(min(xmin[p], ext[0]), xn)
-                        xmax[p] = max(max(xmax[p], ext[1]), xn)
-                        fmin[p] = min(fmin[p], fk)
-                        fmax[p] = max(fmax[p], fk)
-                        if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
-                            fmin[p] = min(fmin[p], 0.0)
-                            fmax[p] = max(fmax[p], 0.0)
+                        for p in range(8 * w, min(8 * w + 8, n)):
+                            if cand[p] == 0 or dead[p]:
+                                continue
+                            ext[0] = np.inf
+                            ext[1] = -np.inf
+                            xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, du * Tl[p], j, u0, du,
+                                                          K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
+                                                          x[p], v[p], True)
+                            x[p] = xn
+                            v[p] = vn
+                            fk = K1 * _f(xn, bl[p])
+                            xmin[p] = min(min(xmin[p], ext[0]), xn)
+                            xmax[p] = max(max(xmax[p], ext[1]), xn)
+                            fmin[p] = min(fmin[p], fk)
+                            fmax[p] = max(fmax[p], fk)
+                            if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
+                                fmin[p] = min(fmin[p], 0.0)
+                                fmax[p] = max(fmax[p], 0.0)
                 if s_on:
                     while q < Q and sj[q] == j:
                         th = sth[q]
