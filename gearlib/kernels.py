@@ -491,11 +491,12 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         bb = bl[p]
                         xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
                                                 K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        xs[p] = xx
-                        vs[p] = vv
                         x[p] = xn
                         v[p] = vn
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
+                        if cc:  # only a candidate's step is redone from its start (a masked store)
+                            xs[p] = xx
+                            vs[p] = vv
                         cand[p] = cc
                         anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
                 if anyc:  # scalar path: locate crossings and split those steps
