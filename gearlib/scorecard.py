@@ -22,7 +22,11 @@ X = X' = 0: Poincare points over ``record`` periods after ``transient`` periods 
 to ``analysis.MAX_PERIOD`` = 64 are detectable), the period by ``analysis.detect_period``, the largest
 Lyapunov exponent (``integrate.lyapunov_many``, from the final state) for every point without a period, the
 label by the same rule as ``analysis.classify`` / ``sweep_labels``, and the impact state from the
-integrator's extremes x_min, x_max (``analysis.impact_state``). All points of an evaluation (of several
+integrator's extremes x_min, x_max (``analysis.impact_state``). A point first labelled quasi-periodic (no
+period, |LLE| <= threshold) is continued for ``MARGINAL_EXTENSION`` x transient periods and classified
+again, with an exponent averaged over ``MARGINAL_EXTENSION`` x ``lle_periods`` periods: next to a period
+doubling the orbit converges too slowly for the first record, and at very low damping a periodic orbit's
+exponent (about -zeta) is itself inside the threshold band. All points of an evaluation (of several
 set-ups at once, for the parameter identification) go into one ``run_points`` call and one
 ``lyapunov_many`` call per group of shared coefficient tables; points are de-duplicated.
 
@@ -83,6 +87,9 @@ INITIAL_STATES = ((-1.5, -1.0), (-1.5, 1.0), (0.5, -1.0), (0.5, 1.0), (1.5, -1.0
 SCAN_HALF_WIDTH = 0.08
 #: Diagnosis: a failing point is also run with this many times the transient (slow convergence).
 LONG_TRANSIENT_FACTOR = 4
+#: Every point first labelled quasi-periodic (no period, |LLE| <= threshold) is continued for this many times
+#: the transient and classified again (``_Engine._extend_marginal``): slow convergence is not a torus.
+MARGINAL_EXTENSION = 8
 #: Fig. 5a: largest |X - X_KS| relative to the peak-to-peak of X_KS accepted as "equal".
 KS_REL_TOL = 1e-4
 #: Omega values of the Fig. 5b robustness check reported with a mismatch.
@@ -295,14 +302,23 @@ class _Engine:
         keys = list(self.pending)
         need_motion = [self.pending[k] for k in keys]
         self.pending = {}
-        P = len(keys)
         fields = [_Fields(*k[0]) for k in keys]
-        S = res.steps_per_period
         X0 = np.array([k[1] for k in keys])
         V0 = np.array([k[2] for k in keys])
-        out = run_batch(fields, X0, V0, res.transient, res.record, S, 4, 0)
+        points, final = self._classify(keys, fields, X0, V0, need_motion, res.transient, res.lle_periods)
+        for key, pt in zip(keys, points):
+            self.done[key] = pt
+        self._extend_marginal(keys, fields, final)
+
+    def _classify(self, keys, fields, X0, V0, need_motion, transient, lle_periods):
+        """One batch from (X0, V0): ``transient`` periods, then ``res.record`` recorded; the period of every
+        point, the Lyapunov exponent (over ``lle_periods``, from the final state) where a motion label is
+        needed and no period was found, the label and the impact state. Returns (list of _Point, final)."""
+        res = self.res
+        S = res.steps_per_period
+        P = len(keys)
+        out = run_batch(fields, X0, V0, transient, res.record, S, 4, 0)
         pX, pV, ext, status, final = out["pX"], out["pV"], out["ext"], out["status"], out["final"]
-        # periods first; the Lyapunov exponent only where a motion label is needed and no period was found
         period = [None] * P
         lle_idx = []
         for i in range(P):
@@ -314,10 +330,11 @@ class _Engine:
         lle = np.full(P, np.nan)
         if lle_idx:  # one call; it groups the points by their tables
             plist = [_params_of(keys[i][0]) for i in lle_idx]
-            lle[lle_idx] = lyapunov_many(plist, final[lle_idx, 0], final[lle_idx, 1], 0, res.lle_periods, S)
-        for i, key in enumerate(keys):
+            lle[lle_idx] = lyapunov_many(plist, final[lle_idx, 0], final[lle_idx, 1], 0, lle_periods, S)
+        points = []
+        for i in range(P):
             if status[i] != 0 or not np.all(np.isfinite(ext[i, :2])):
-                self.done[key] = _Point("diverged", "n/a", math.nan, math.nan, math.nan)
+                points.append(_Point("diverged", "n/a", math.nan, math.nan, math.nan))
                 continue
             imp = impact_state(ext[i, 0], ext[i, 1], fields[i].b)
             if period[i] is not None:
@@ -326,7 +343,28 @@ class _Engine:
                 label = _label(np.column_stack([pX[i], pV[i]]), lle[i])
             else:
                 label = "?"
-            self.done[key] = _Point(label, str(imp), float(lle[i]), float(ext[i, 0]), float(ext[i, 1]))
+            points.append(_Point(label, str(imp), float(lle[i]), float(ext[i, 0]), float(ext[i, 1])))
+        return points, final
+
+    def _extend_marginal(self, keys, fields, final):
+        """A point without a period and with |LLE| <= LLE_CHAOS_THRESHOLD is either on a torus or still
+        converging to a periodic orbit whose Floquet multiplier lies close to the unit circle (next to a
+        period doubling: |mu| = 0.995 leaves 8 % of a deviation after 500 periods). Such points are continued
+        from their final state for MARGINAL_EXTENSION x transient more periods and classified again from
+        the new record: a converged orbit gets its period; otherwise the LLE is estimated again over
+        MARGINAL_EXTENSION x lle_periods periods (its statistical error ~ 1/(periods T) shrinks by that
+        factor), so a torus stays quasi-periodic and weak chaos near the threshold is decided on a more
+        precise exponent rather than on a second draw of the same precision."""
+        idx = [i for i, k in enumerate(keys) if self.done[k].label == "quasi-periodic"]
+        if not idx:
+            return
+        res = self.res
+        points, _ = self._classify([keys[i] for i in idx], [fields[i] for i in idx], final[idx, 0], final[idx, 1],
+                                   [True] * len(idx), MARGINAL_EXTENSION * res.transient,
+                                   MARGINAL_EXTENSION * res.lle_periods)
+        for i, pt in zip(idx, points):
+            if pt.label != "diverged":  # else keep the first classification
+                self.done[keys[i]] = pt
 
 
 # ----------------------------------------------------------------------------------------- matching

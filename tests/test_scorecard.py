@@ -145,3 +145,20 @@ def test_reading_setup_bore_ratio_and_the_bore_stage_filter():
     # only the potential-energy shape depends on the bore ratio; the stage skips the others
     assert sc._bore_matters("potential-energy", 0.3)
     assert not sc._bore_matters("rectangular", 0.3) and not sc._bore_matters("constant", 0.3)
+
+
+def test_marginal_point_is_continued_not_called_a_torus(monkeypatch):
+    """Heavy load, Omega = 2.05 sits next to the P2 -> P1 period doubling: after 500 transient periods the
+    period-2 orbit has not converged to the period test's tolerance and its exponent is ~0, which reads
+    as a torus. The engine continues such points (MARGINAL_EXTENSION x transient) and finds the period; with
+    the continuation switched off the same point is called quasi-periodic."""
+    spec = (paper_params("heavy"), "Omega", 2.05)
+    eng = sc._Engine(sc.PUBLICATION)
+    key = eng.want(spec)
+    eng.run()
+    assert eng.get(key).label == "P2"
+    monkeypatch.setattr(sc._Engine, "_extend_marginal", lambda self, keys, fields, final: None)
+    eng = sc._Engine(sc.PUBLICATION)
+    key = eng.want(spec)
+    eng.run()
+    assert eng.get(key).label == "quasi-periodic"
