@@ -8,8 +8,9 @@ Measured in one run, on the same machine state, so the ratios are meaningful:
     trajectory-period and the error of its Poincare points against a tight reference (``simulate`` with the
     reference method: DOP853, rtol 1e-10, segmented at every jump and kink);
 (b) the wall time of a 1000-point Omega sweep (light load, 0.05 <= Omega <= 2.2, 500 transient + 200
-    recorded mesh periods, 256 steps per period; median of several runs, compilation excluded) and the fast
-    engine's error on the trajectories of (a);
+    recorded mesh periods, 256 steps per period; the whole ``sweep()`` call, median of several runs,
+    compilation excluded; ``sweep_1000_integration_s`` is the integration alone) and the fast engine's error
+    on the trajectories of (a);
 (c) the ratio of (a)'s time per trajectory-period to (b)'s;
 (d) RK4 steps per second per core in (b).
 Errors are the largest Poincare-point difference divided by the orbit size (x_max - x_min).
@@ -103,12 +104,15 @@ def run(quick: bool = False, explore: bool = True) -> dict:
     out["fast_error"] = max(e_fast)
     # (b) the 1000-point sweep
     values = np.linspace(*SWEEP_RANGE, SWEEP_POINTS)
-    times = []
+    times, integ = [], []
     for _ in range(reps):
+        t0 = time.perf_counter()
         ds = sweep(base, "Omega", values, transient=500, record=200, steps_per_period=256, progress=False)
-        times.append(ds.attrs["elapsed_s"])
+        times.append(time.perf_counter() - t0)  # the whole call: Params per point, kernel, Dataset
+        integ.append(ds.attrs["elapsed_s"])     # the integration alone
     out["sweep_times_s"] = times
     out["sweep_1000_s"] = statistics.median(times)
+    out["sweep_1000_integration_s"] = statistics.median(integ)
     per_tp = out["sweep_1000_s"] / (SWEEP_POINTS * 700)
     out["fast_s_per_traj_period"] = per_tp
     # (c), (d)
@@ -130,7 +134,8 @@ def format_report(r: dict) -> str:
         f"(a) solve_ivp RK45 rtol 1e-6: {r['solve_ivp_s_per_traj_period'] * 1e3:.3f} ms per trajectory-period, "
         f"Poincare error {r['solve_ivp_error']:.2e} (relative to orbit size)",
         f"(b) 1000-point Omega sweep, 700 periods x 256 steps: median {r['sweep_1000_s']:.3f} s "
-        f"(runs: {', '.join(f'{t:.3f}' for t in r['sweep_times_s'])}); fast error {r['fast_error']:.2e}",
+        f"(runs: {', '.join(f'{t:.3f}' for t in r['sweep_times_s'])}; integration alone "
+        f"{r['sweep_1000_integration_s']:.3f} s); fast error {r['fast_error']:.2e}",
         f"(c) ratio vs solve_ivp (time per trajectory-period): {r['ratio_vs_solve_ivp']:.0f}",
         f"(d) RK4 steps per second per core: {r['steps_per_s_per_core']:.3e}",
     ]

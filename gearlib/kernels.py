@@ -469,9 +469,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         bb = bl[p]
                         xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
                                                 K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        xs[p] = xx
-                        vs[p] = vv
-                        a0[p] = k1
                         x[p] = xn
                         v[p] = vn
                         fk = K1 * _f(xn, bb)    # load just before the end of the step
@@ -481,6 +478,11 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         fmin[p] = min(fmin[p], min(fk, fk0))
                         fmax[p] = max(fmax[p], max(fk, fk0))
                         cc = _may_cross(xx, xn, vv, vn, h, bb)
+                        if s_on or cc:  # the step start: for the samples (all) or the redo (candidates)
+                            xs[p] = xx
+                            vs[p] = vv
+                        if s_on:
+                            a0[p] = k1
                         cand[p] = cc
                         anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
                 else:

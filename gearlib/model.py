@@ -18,6 +18,7 @@ the pure right-hand side (``rhs``), and the solver settings (``gearlib.integrate
 from __future__ import annotations
 
 import dataclasses
+from functools import lru_cache
 import math
 from dataclasses import dataclass, field
 
@@ -57,6 +58,14 @@ def _num(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
     if hi is not None and (v > hi or (hi_open and v == hi)):
         raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
     return v
+
+
+@lru_cache(maxsize=256)
+def _friction_arm_factor(g: GearPair) -> float:
+    """Largest m_e (l_1/(m_1 r_b1) + l_2/(m_2 r_b2)) after the pitch point (eq. 15), where lambda = -1
+    lowers eta_i; cached per gear (a sweep validates a Params per point, all with the same gear)."""
+    l1, l2 = g.arms(np.array([g.pitch_point_phase, g.contact_ratio]))
+    return float(np.max(g.m_e * (l1 / (g.m1 * g.rb1) + l2 / (g.m2 * g.rb2))))
 
 
 @dataclass(frozen=True)
@@ -110,9 +119,7 @@ class Params:
         # eta_i must stay positive (a negative effective stiffness would be unphysical). Only lambda = -1
         # (after the pitch point, s in [p, eps]) can lower eta; the arm factor is linear in s, so its
         # largest value there is at an end of that interval.
-        g = self.gear
-        l1, l2 = g.arms(np.array([g.pitch_point_phase, g.contact_ratio]))
-        arm = float(np.max(g.m_e * (l1 / (g.m1 * g.rb1) + l2 / (g.m2 * g.rb2))))
+        arm = _friction_arm_factor(self.gear)
         if self.mu * arm >= 1.0:
             raise ValueError(f"mu={self.mu!r} is out of range for this gear, allowed range [0, {1.0 / arm:.3g}) "
                              "(eta_i = 1 - mu*arm factor must stay positive)")
