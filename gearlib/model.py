@@ -40,23 +40,30 @@ PAPER_LOADS = {"light": {"Fm": 0.1, "Fa": 0.2}, "heavy": {"Fm": 0.1, "Fa": 0.05}
 #: Limits used by validation (allowed ranges quoted in error messages).
 MU_MAX = 1.0
 OMEGA_MAX = 1e3
+#: The float fields of ``Params`` and their allowed ranges (lo, hi, lo_open); hi is always closed.
+FLOAT_FIELDS = {"Omega": (0.0, OMEGA_MAX, True), "zeta": (0.0, 10.0, False), "b": (0.0, 1e6, False),
+                "mu": (0.0, MU_MAX, False), "Fm": (-1e6, 1e6, False), "Fa": (0.0, 1e6, False),
+                "phi": (-1e3, 1e3, False), "b_n": (0.0, 1.0, True)}
 
 
 def _num(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
     """Validate one float field; ValueError names the field, the value and the allowed range."""
-    rng = f"{'(' if lo_open or lo is None else '['}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{')' if hi_open or hi is None else ']'}"
+    def bad(what):
+        rng = (f"{'(' if lo_open or lo is None else '['}{'-inf' if lo is None else lo}, "
+               f"{'inf' if hi is None else hi}{')' if hi_open or hi is None else ']'}")
+        return ValueError(f"{name}={value!r} {what}, allowed range {rng}")
     if isinstance(value, bool):
-        raise ValueError(f"{name}={value!r} is not a number, allowed range {rng}")
+        raise bad("is not a number")
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a number, allowed range {rng}") from None
+        raise bad("is not a number") from None
     if not math.isfinite(v):
-        raise ValueError(f"{name}={value!r} is not finite, allowed range {rng}")
+        raise bad("is not finite")
     if lo is not None and (v < lo or (lo_open and v == lo)):
-        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
+        raise bad("is out of range")
     if hi is not None and (v > hi or (hi_open and v == hi)):
-        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
+        raise bad("is out of range")
     return v
 
 
@@ -96,15 +103,8 @@ class Params:
     b_n: float = 1e-5
 
     def __post_init__(self):
-        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731  (frozen: normalise to float)
-        set_("Omega", _num("Omega", self.Omega, lo=0.0, hi=OMEGA_MAX, lo_open=True))
-        set_("zeta", _num("zeta", self.zeta, lo=0.0, hi=10.0))
-        set_("b", _num("b", self.b, lo=0.0, hi=1e6))
-        set_("mu", _num("mu", self.mu, lo=0.0, hi=MU_MAX))
-        set_("Fm", _num("Fm", self.Fm, lo=-1e6, hi=1e6))
-        set_("Fa", _num("Fa", self.Fa, lo=0.0, hi=1e6))
-        set_("phi", _num("phi", self.phi, lo=-1e3, hi=1e3))
-        set_("b_n", _num("b_n", self.b_n, lo=0.0, hi=1.0, lo_open=True))
+        for k, (lo, hi, lo_open) in FLOAT_FIELDS.items():  # (frozen: normalise to float)
+            object.__setattr__(self, k, _num(k, getattr(self, k), lo=lo, hi=hi, lo_open=lo_open))
         if not isinstance(self.gear, GearPair):
             raise ValueError(f"gear={self.gear!r} must be a gearlib.GearPair")
         if self.stiffness not in _stiffness.STIFFNESS_MODELS:
@@ -119,13 +119,28 @@ class Params:
         # eta_i must stay positive (a negative effective stiffness would be unphysical). Only lambda = -1
         # (after the pitch point, s in [p, eps]) can lower eta; the arm factor is linear in s, so its
         # largest value there is at an end of that interval.
+        self._check_mu()
+
+    def _check_mu(self):
         arm = _friction_arm_factor(self.gear)
         if self.mu * arm >= 1.0:
             raise ValueError(f"mu={self.mu!r} is out of range for this gear, allowed range [0, {1.0 / arm:.3g}) "
                              "(eta_i = 1 - mu*arm factor must stay positive)")
 
     def replace(self, **changes) -> "Params":
-        """replace(**changes) -> Params: a copy with some fields changed (validated again)."""
+        """replace(**changes) -> Params: a copy with some fields changed (validated again).
+
+        When only float fields change (a sweep builds one Params per value), only those are validated, with
+        the same checks as ``__post_init__`` (the others were validated when ``self`` was built)."""
+        if changes and all(k in FLOAT_FIELDS for k in changes):
+            new = object.__new__(Params)
+            new.__dict__.update(self.__dict__)
+            for k, v in changes.items():
+                lo, hi, lo_open = FLOAT_FIELDS[k]
+                object.__setattr__(new, k, _num(k, v, lo=lo, hi=hi, lo_open=lo_open))
+            if "mu" in changes:
+                new._check_mu()
+            return new
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict:

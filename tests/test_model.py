@@ -250,3 +250,29 @@ def test_backlash_function():
     X = np.array([-3.0, -1.0, -0.5, 0.0, 0.5, 1.0, 3.0])
     np.testing.assert_array_equal(model.backlash(X, 1.0), [-2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0])
     np.testing.assert_array_equal(model.backlash(X, 0.0), X)
+
+
+@pytest.mark.parametrize("changes", [{"Omega": 1.3}, {"zeta": 0.01, "b": 0.25}, {"mu": 0.3}, {"phi": -2.0},
+                                     {"Fm": 0.2, "Fa": 0.4}, {"b_n": 2e-5}])
+def test_replace_fast_path_equals_full_construction(changes):
+    # replace() validates only the changed float fields; the result must be the Params a full
+    # construction gives (same fields, same equality and hash)
+    import dataclasses
+    base = gl.paper_params("heavy")
+    fast = base.replace(**changes)
+    full = Params(**{**{f.name: getattr(base, f.name) for f in dataclasses.fields(base)}, **changes})
+    assert fast == full and hash(fast) == hash(full)
+    assert all(type(getattr(fast, k)) is float for k in changes)
+
+
+@pytest.mark.parametrize("changes, field", [({"Omega": 0.0}, "Omega"), ({"zeta": -1.0}, "zeta"),
+                                            ({"b": float("inf")}, "b"), ({"mu": 2.0}, "mu"),
+                                            ({"Fa": True}, "Fa"), ({"phi": "x"}, "phi")])
+def test_replace_fast_path_rejects_like_the_constructor(changes, field):
+    import dataclasses
+    base = gl.paper_params("light")
+    with pytest.raises(ValueError, match=field) as e_fast:
+        base.replace(**changes)
+    with pytest.raises(ValueError) as e_full:
+        Params(**{**{f.name: getattr(base, f.name) for f in dataclasses.fields(base)}, **changes})
+    assert str(e_fast.value) == str(e_full.value)
