@@ -422,8 +422,10 @@ class Motion:
         return self.kind
 
 
-def _decide(points, lle, lle_threshold, period_rtol, max_period):
-    """(kind, period, K01) from Poincare points and an LLE (nan = unknown). Shared by classify/sweep_labels."""
+def _decide(points, lle, lle_threshold, period_rtol, max_period, k01=True):
+    """(kind, period, K01) from Poincare points and an LLE (nan = unknown). Shared by classify, sweep_labels
+    and the scorecard. With ``k01=False`` the 0-1 test runs only where the rule needs it (no finite LLE);
+    K01 is then nan for a finite LLE, the kind and period are the same."""
     pts = np.asarray(points, dtype=float)
     pts = pts[np.all(np.isfinite(pts.reshape(pts.shape[0], -1)), axis=1)] if pts.size else pts
     period = detect_period(pts, max_period=max_period, rtol=period_rtol) if len(pts) >= 2 else None
@@ -432,7 +434,7 @@ def _decide(points, lle, lle_threshold, period_rtol, max_period):
         period = detect_period(pts[len(pts) // 2:], max_period=max_period, rtol=max(period_rtol,
                                                                                       PERIOD_RTOL_LOOSE))
     K = math.nan
-    if period is None and len(pts) >= 20:
+    if period is None and len(pts) >= 20 and (k01 or not math.isfinite(lle)):
         K = zero_one_test(pts)
     if math.isfinite(lle):
         if lle > lle_threshold:

@@ -130,11 +130,15 @@ def _df(x, b):
 
 
 @njit(cache=True, inline="always")
+def _herm_power(x0, x1, d0, d1):
+    """(c2, c3) of the cubic Hermite in power form, x0 + s (d0 + s (c2 + s c3))."""
+    return 3.0 * (x1 - x0) - 2.0 * d0 - d1, 2.0 * (x0 - x1) + d0 + d1
+
+
+@njit(cache=True, inline="always")
 def _herm(x0, x1, d0, d1, s):
     """Cubic Hermite on s in [0,1] with values x0, x1 and (scaled) slopes d0, d1."""
-    # power form in s: x0 + s (d0 + s (c2 + s c3))
-    c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1
-    c3 = 2.0 * (x0 - x1) + d0 + d1
+    c2, c3 = _herm_power(x0, x1, d0, d1)
     return _fma(s, _fma(s, _fma(s, c3, c2), d0), x0)
 
 
@@ -202,8 +206,7 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
 @njit(cache=True, inline="always")
 def _dherm(x0, x1, d0, d1, s):
     """d/ds of ``_herm``."""
-    c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1
-    c3 = 2.0 * (x0 - x1) + d0 + d1
+    c2, c3 = _herm_power(x0, x1, d0, d1)
     return _fma(s, _fma(s, 3.0 * c3, 2.0 * c2), d0)
 
 
@@ -294,13 +297,18 @@ def _first_crossing(x0, x1, d0, d1, b, smin):
 
 
 @njit(cache=True, inline="always")
+def _turns_near_kink(xn, vv, vn, h, bb):
+    """X' changes sign within the step and the step ends within 2 h (|v0| + |v1|) of +-b: the cubic
+    Hermite interpolant cannot move further than that from its end, so it may touch |X| = b."""
+    return vv * vn <= 0.0 and abs(abs(xn) - bb) <= 2.0 * h * (abs(vv) + abs(vn))
+
+
+@njit(cache=True, inline="always")
 def _may_cross(xx, xn, vv, vn, h, bb):
     """True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
     (a turning point) within a conservative distance 2 h (|v0| + |v1|) of +-b (the cubic Hermite
     interpolant cannot move further than that from its end)."""
-    ax = abs(xn)
-    return (((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb))
-            or (vv * vn <= 0.0 and abs(ax - bb) <= 2.0 * h * (abs(vv) + abs(vn))))
+    return ((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb)) or _turns_near_kink(xn, vv, vn, h, bb)
 
 
 @njit(cache=True, inline="always")
@@ -314,7 +322,7 @@ def _may_recross(x, xn, v, vn, h, b):
     else:
         new = -1 if v < 0.0 else 0
     end = 1 if xn > b else (-1 if xn < -b else 0)
-    return end != new or (v * vn <= 0.0 and abs(abs(xn) - b) <= 2.0 * h * (abs(v) + abs(vn)))
+    return end != new or _turns_near_kink(xn, v, vn, h, b)
 
 
 @njit(cache=True, inline="always")

@@ -53,7 +53,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, PERIOD_RTOL_LOOSE, _decide, detect_period,
+from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, _decide, detect_period,
                        impact_state)
 from .integrate import lyapunov_many
 from .geometry import paper_gear
@@ -237,20 +237,10 @@ def _fmt(v):
 
 
 def _label(pts, lle):
-    """Motion label of Poincare points without a strict period, given the LLE: the rule of
-    ``analysis.classify`` (chaos above LLE_CHAOS_THRESHOLD; below -threshold a second, looser period test on
-    the last half of the points; else quasi-periodic), without its 0-1 test, which the rule ignores
-    whenever the LLE is finite."""
-    if not math.isfinite(lle):
-        kind, per, _ = _decide(pts, lle, LLE_CHAOS_THRESHOLD, PERIOD_RTOL, MAX_PERIOD)
-        return f"P{per}" if kind == "periodic" else ("chaos" if kind == "chaotic" else kind)
-    if lle > LLE_CHAOS_THRESHOLD:
-        return "chaos"
-    if lle < -LLE_CHAOS_THRESHOLD and len(pts) >= 4:
-        per = detect_period(pts[len(pts) // 2:], max_period=MAX_PERIOD, rtol=max(PERIOD_RTOL, PERIOD_RTOL_LOOSE))
-        if per is not None:
-            return f"P{per}"
-    return "quasi-periodic"
+    """Motion label ("P3", "chaos", "quasi-periodic") of Poincare points, given the LLE: the rule of
+    ``analysis.classify`` (``analysis._decide``), without the 0-1 test where a finite LLE decides."""
+    kind, per, _ = _decide(pts, lle, LLE_CHAOS_THRESHOLD, PERIOD_RTOL, MAX_PERIOD, k01=False)
+    return f"P{per}" if kind == "periodic" else ("chaos" if kind == "chaotic" else kind)
 
 
 class _Fields:
