@@ -4,12 +4,21 @@
 #            make test      (unit tests + notebooks at reduced resolution)
 # Both build the project's virtual environment .venv first (make env); nothing else needs installing.
 #
-# Quick (reduced-resolution) mode: the environment variable GEARLIB_QUICK=1. Each notebook's parameters
-# cell reads it (quick = os.environ.get("GEARLIB_QUICK") == "1") and shrinks its sweeps / periods.
-# `make test` sets it for the nbval run; `make figures QUICK=1` sets it for papermill too (a fast draft).
+# .venv holds the locked environment (requirements.lock, resolved from the pins in environment.txt by
+# `make lock`) and gearlib itself installed editable (pyproject.toml): `import gearlib` works from any
+# directory with .venv/bin/python, and nothing sets PYTHONPATH.
 #
-# All notebooks run with their own folder notebooks/ as working directory (JupyterLab, nbval and papermill
-# alike) and with the repository root on PYTHONPATH, so `import gearlib` works without installing it.
+# Quick (reduced-resolution) mode: the environment variable GEARLIB_QUICK=1. Each notebook's parameters
+# cell reads it and shrinks its sweeps / periods. `make test` sets it for the nbval run; `make figures
+# QUICK=1` sets it for papermill too (a fast draft).
+#
+# Notebooks are jupytext pairs: notebooks/NN_name.py (percent format, the source) and NN_name.ipynb (what
+# JupyterLab, nbval and papermill open). `make sync` brings each pair in step after an edit of either side.
+#
+# Wide vectors: on AVX-512 machines the kernels are about 1.5x faster when LLVM may use 512-bit vectors,
+# which numba does not do by default. The commands of test, figures, bench and lab run with
+# NUMBA_CPU_FEATURES = the host's features plus -prefer-256-bit (WIDE_VECTORS=0 keeps numba's default). The bits of every result are the same
+# either way (no fast-math; docs/design.md, "Wide vectors").
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
@@ -18,77 +27,81 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-# the stamp is newer than environment.txt <=> the venv is up to date
+# the stamp is newer than its inputs <=> the venv is up to date
 STAMP  := $(VENV)/.stamp
 # seconds allowed per notebook cell in `make test`
 NBVAL_TIMEOUT ?= 1800
 # `make figures QUICK=1`: reduced-resolution draft of the figures
 QUICK  ?=
+WIDE_VECTORS ?= 1
 
 export MPLBACKEND := Agg
-export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
+# NUMBA_CPU_FEATURES=<host features>,-prefer-256-bit on AVX-512 hosts (nothing elsewhere), for the commands
+# below; expanded when a recipe runs, i.e. after `make env` has built .venv
+WIDE_PY := import llvmlite.binding as ll; f = ll.get_host_cpu_features().flatten(); \
+    print('NUMBA_CPU_FEATURES=' + f + ',-prefer-256-bit' if '+avx512f' in f.split(',') else '')
+WIDE     = $(if $(filter 1,$(WIDE_VECTORS)),$(shell $(PY) -c "$(WIDE_PY)" 2>/dev/null))
+# $(call run,command): print the command, run it with the wide-vector setting
+run      = @echo '$(1)$(if $(WIDE),  [wide vectors],)'; $(WIDE) $(1)
 
 NOTEBOOKS        := $(sort $(wildcard notebooks/*.ipynb))
-FIGURE_NOTEBOOKS := $(sort $(wildcard notebooks/0[1-4]_*.ipynb))
+FIGURE_NOTEBOOKS := $(sort $(filter-out notebooks/00_%,$(wildcard notebooks/[0-9][0-9]_*.ipynb)))
 
-.PHONY: help env test test-unit test-notebooks figures bench lab clean
+.PHONY: help env lock sync test test-unit test-notebooks figures bench lab clean
 
 help: ## list the targets
 	@echo "gearlib make targets:"
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-15s %s\n", $$1, $$2}'
 	@echo "Quick mode: GEARLIB_QUICK=1 (set by 'make test' for notebooks; 'make figures QUICK=1' for a draft)."
 
-env: $(STAMP) ## build .venv from environment.txt (no-op when up to date)
+env: $(STAMP) ## build .venv from requirements.lock and install gearlib editable (no-op when up to date)
 
-$(STAMP): environment.txt
+$(STAMP): requirements.lock pyproject.toml
 	@if [ ! -x $(PY) ]; then echo "creating $(VENV) with $$($(PYTHON) --version)"; $(PYTHON) -m venv $(VENV); fi
-	$(PY) -m pip install -r environment.txt
+	$(PY) -m pip install --disable-pip-version-check -q -r requirements.lock
+	$(PY) -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e .
 	@touch $@
+
+lock: ## resolve environment.txt into requirements.lock (a fresh throw-away venv), then `make env`
+	rm -rf build/lockenv
+	$(PYTHON) -m venv build/lockenv
+	build/lockenv/bin/python -m pip install --disable-pip-version-check -q -r environment.txt
+	{ echo "# The whole resolved environment of gearlib (make lock, from environment.txt); make env installs it."; \
+	  build/lockenv/bin/python -m pip freeze --all --exclude-editable | grep -v '^pip=='; } > requirements.lock
+	rm -rf build/lockenv
+
+sync: env ## bring every jupytext pair notebooks/NN_name.py <-> .ipynb in step (the newer side wins)
+	$(VENV)/bin/jupytext --sync $(NOTEBOOKS)
 
 PYTEST_UNIT      := $(PY) -m pytest tests
 PYTEST_NOTEBOOKS := GEARLIB_QUICK=1 $(PY) -m pytest --nbval-lax --nbval-current-env \
                     --nbval-cell-timeout=$(NBVAL_TIMEOUT) -p no:cacheprovider $(NOTEBOOKS)
-NO_NOTEBOOKS_MSG := make test: no notebooks/*.ipynb yet - notebook tests (nbval) skipped
 
 test: env ## unit tests (tests/) and notebooks via nbval at reduced resolution (GEARLIB_QUICK=1)
-ifeq ($(NOTEBOOKS),)
-	@echo "$(NO_NOTEBOOKS_MSG)"
-	$(PYTEST_UNIT)
-else
-	$(PYTEST_UNIT)
-	$(PYTEST_NOTEBOOKS)
-endif
+	$(call run,$(PYTEST_UNIT))
+	$(call run,$(PYTEST_NOTEBOOKS))
 
 test-unit: env ## unit tests only: pytest tests/
-	$(PYTEST_UNIT)
+	$(call run,$(PYTEST_UNIT))
 
 test-notebooks: env ## notebooks only: GEARLIB_QUICK=1 pytest --nbval-lax notebooks/*.ipynb
-ifeq ($(NOTEBOOKS),)
-	@echo "$(NO_NOTEBOOKS_MSG)"
-else
-	$(PYTEST_NOTEBOOKS)
-endif
+	$(call run,$(PYTEST_NOTEBOOKS))
 
-figures: env ## run notebooks/0[1-4]_*.ipynb headless (papermill) -> build/notebooks/, figures/, reports/
-ifeq ($(FIGURE_NOTEBOOKS),)
-	@echo "make figures: no figure notebooks yet - expected notebooks/01_*.ipynb .. notebooks/04_*.ipynb"
-	@echo "              (they write figures/ and reports/); nothing to run."
-else
+figures: env ## run the figure notebooks headless (papermill) -> build/notebooks/, figures/, reports/
 	@mkdir -p build/notebooks figures reports
 	@set -e; for nb in $(FIGURE_NOTEBOOKS); do \
 	    out=build/notebooks/$$(basename $$nb); \
 	    echo "papermill $$nb -> $$out$(if $(QUICK), (GEARLIB_QUICK=1))"; \
-	    $(if $(QUICK),GEARLIB_QUICK=1) $(PY) -m papermill --no-progress-bar -k python3 --cwd notebooks \
+	    $(WIDE) $(if $(QUICK),GEARLIB_QUICK=1) $(PY) -m papermill --no-progress-bar -k python3 --cwd notebooks \
 	        $$nb $$out; \
 	done
 	@echo "make figures: done - figures in figures/, reports in reports/, executed notebooks in build/notebooks/"
-endif
 
 bench: env ## timing benchmark: python -m gearlib bench
-	$(PY) -m gearlib bench
+	$(call run,$(PY) -m gearlib bench)
 
 lab: env ## JupyterLab on the project's env (.venv kernel) with notebooks/00_explore.ipynb open
-	JUPYTER_PREFER_ENV_PATH=1 $(PY) -m jupyter lab --ServerApp.root_dir=$(CURDIR) \
+	$(WIDE) JUPYTER_PREFER_ENV_PATH=1 $(PY) -m jupyter lab --ServerApp.root_dir=$(CURDIR) \
 	    $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS) notebooks/00_explore.ipynb
 
 clean: ## remove build/, figures/ and caches (keeps .venv)

@@ -2,8 +2,8 @@
 
 Every function here is a function of arrays (or of an object carrying arrays, such as ``integrate.Response``
 or a sweep ``xarray.Dataset``) and knows nothing about the integrator: it never steps the equation of motion.
-The one exception is deliberate and lazy: ``classify(response)`` without an ``lle`` argument imports
-``gearlib.integrate.largest_lyapunov`` inside the call, so this module imports without the integrator.
+``classify(response)`` reads the largest Lyapunov exponent from ``response.lle`` (a ``Response`` computes it
+through the engine on first access).
 
 Conventions (``docs/design.md``): dimensionless time tau, excitation (mesh) frequency Omega, one excitation
 period 2*pi/Omega in tau, Poincare section strobed at tau_n = (2*pi*n + phase)/Omega.
@@ -43,8 +43,9 @@ import numpy as np
 __all__ = [
     "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
     "IMPACT_STATES", "MOTION_KINDS",
-    "poincare_section", "spectrum", "spectrum_3d", "impact_state", "detect_period", "zero_one_test",
-    "Motion", "classify", "sweep_labels",
+    "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
+    "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "unresolved", "n_distinct",
+    "MARGINAL_EXTENSION",
 ]
 
 LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau
@@ -284,17 +285,30 @@ def impact_state(x_min, x_max=None, b=None):
         raise ValueError("impact_state: x_min, x_max and b must be finite (a diverged response has no state)")
     if np.any(bb < 0):
         raise ValueError("impact_state: b must be >= 0")
-    codes = _impact_codes(lo, hi, bb)
+    codes = impact_codes(lo, hi, bb)
     if codes.ndim == 0:
         return IMPACT_STATES[int(codes)]
     return np.asarray(IMPACT_STATES, dtype=object)[codes]
 
 
-def _impact_codes(lo, hi, b):
-    """0 none, 1 single-sided, 2 double-sided (vectorised, finite inputs)."""
-    none = (lo > b) | (hi < -b)
-    double = (lo < -b) & (hi > b)
-    return np.where(none, 0, np.where(double, 2, 1))
+def impact_codes(x_min, x_max, b):
+    """impact_codes(x_min, x_max, b) -> int array: the index into ``IMPACT_STATES`` of every point (0 none,
+    1 single-sided, 2 double-sided; the rule of ``impact_state``), -1 where the extremes are not finite (a
+    diverged point). Arrays broadcast."""
+    lo, hi, bb = np.broadcast_arrays(np.asarray(x_min, float), np.asarray(x_max, float), np.asarray(b, float))
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    none = (lo > bb) | (hi < -bb)
+    double = (lo < -bb) & (hi > bb)
+    return np.where(ok, np.where(none, 0, np.where(double, 2, 1)), -1)
+
+
+def n_distinct(points, rtol=1e-4) -> int:
+    """n_distinct(points, rtol=1e-4) -> int: number of distinct rows of ``points`` (n, d), two rows being
+    the same when they agree within ``rtol`` of each column's spread (a period-p orbit gives p)."""
+    points = np.asarray(points, dtype=float).reshape(len(points), -1)
+    scale = np.ptp(points, axis=0) if len(points) else np.ones(points.shape[1])
+    scale = np.where(scale > 0, scale, 1.0)
+    return len(np.unique(np.round(points / (scale * rtol)), axis=0))
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -422,9 +436,12 @@ class Motion:
         return self.kind
 
 
-def _decide(points, lle, lle_threshold, period_rtol, max_period, k01=True):
-    """(kind, period, K01) from Poincare points and an LLE (nan = unknown). Shared by classify, sweep_labels
-    and the scorecard. With ``k01=False`` the 0-1 test runs only where the rule needs it (no finite LLE);
+def decide(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
+           k01=True):
+    """decide(points, lle, lle_threshold=0.01, period_rtol=1e-6, max_period=64, k01=True) -> (kind, period, K01)
+
+    The labelling rule: motion kind, period and 0-1 test value from Poincare points and an LLE (nan =
+    unknown). The one rule used by ``classify``, ``sweep_labels`` and the scorecard. With ``k01=False`` the 0-1 test runs only where the rule needs it (no finite LLE);
     K01 is then nan for a finite LLE, the kind and period are the same."""
     pts = np.asarray(points, dtype=float)
     pts = pts[np.all(np.isfinite(pts.reshape(pts.shape[0], -1)), axis=1)] if pts.size else pts
@@ -450,14 +467,27 @@ def _decide(points, lle, lle_threshold, period_rtol, max_period, k01=True):
     return "quasi-periodic", None, K
 
 
+#: A point whose record leaves its motion unresolved (``unresolved``) is continued for this many times its
+#: transient and classified again by callers that can integrate (the scorecard): next to a period doubling
+#: the orbit converges too slowly for the first record, and at very low damping a periodic orbit's exponent
+#: (about -zeta) is itself inside the threshold band.
+MARGINAL_EXTENSION = 8
+
+
+def unresolved(kind) -> bool:
+    """unresolved(kind) -> bool: True when ``decide`` could not tell a torus from a slowly converging
+    periodic orbit or weak chaos: no period found and |LLE| <= threshold ("quasi-periodic")."""
+    return kind == "quasi-periodic"
+
+
 def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
              max_period=MAX_PERIOD):
     """Classify a ``Response`` into a ``Motion``.
 
     * ``response.status != 0`` -> "diverged" (no period, no impact state).
     * period = ``detect_period(response.poincare, max_period, rtol=period_rtol)``.
-    * lle: the argument, else ``gearlib.integrate.largest_lyapunov(response.params,
-      x0=response.final_state[0], v0=response.final_state[1])`` (imported here, lazily), per unit tau.
+    * lle: the argument, else ``response.lle`` (a ``Response`` computes it with ``engine.largest_lyapunov``
+      from its final state on first access), per unit tau.
     * periodic if a period is found and lle < lle_threshold; if none is found but lle < -lle_threshold (a
       negative exponent proves a periodic attractor), a second try with rtol = PERIOD_RTOL_LOOSE on the
       last half of the points catches a transient that is still converging;
@@ -472,9 +502,11 @@ def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=
     if int(response.status) != 0:
         return Motion("diverged", None, None, math.nan if lle is None else float(lle), Fk_min, Fk_max)
     if lle is None:
-        from gearlib.integrate import largest_lyapunov
-        lle = float(largest_lyapunov(response.params, x0=response.final_state[0], v0=response.final_state[1]))
-    kind, period, K = _decide(response.poincare, lle, lle_threshold, period_rtol, max_period)
+        lle = getattr(response, "lle", None)
+        if lle is None:
+            raise TypeError("classify: pass lle= (the largest Lyapunov exponent) for a result without .lle")
+        lle = float(lle)
+    kind, period, K = decide(response.poincare, lle, lle_threshold, period_rtol, max_period)
     impact = impact_state(response)
     return Motion(kind, period, impact, float(lle), Fk_min, Fk_max, K)
 
@@ -524,7 +556,7 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
             kind[i], label[i], impact[i] = "diverged", "diverged", "n/a"
             continue
         pts = np.column_stack([X[i], V[i]])
-        k, p, K = _decide(pts, lle[i], lle_threshold, period_rtol, max_period)
+        k, p, K = decide(pts, lle[i], lle_threshold, period_rtol, max_period)
         m = Motion(k, p, None, float(lle[i]), K01=K)
         kind[i], label[i], period[i], K01[i] = k, m.label, (p if k == "periodic" else 0), K
         impact[i] = (impact_state(x_min[i], x_max[i], b[i])

@@ -85,7 +85,7 @@ def run(quick: bool = False, explore: bool = True) -> dict:
     out = {"threads": _k.numba_threads(), "quick": bool(quick)}
     # warm-up: load / compile the kernels before any timing
     simulate(base, 1, 1, method="fast")
-    sweep(base, "Omega", np.linspace(*SWEEP_RANGE, 16), transient=2, record=2, progress=False)
+    sweep(base, "Omega", np.linspace(*SWEEP_RANGE, 16), transient=2, periods=2, progress=False)
     # (a) + fast error on the same trajectories
     t_ivp, e_ivp, e_fast, per_traj = [], [], [], []
     for Om in omegas:
@@ -107,7 +107,7 @@ def run(quick: bool = False, explore: bool = True) -> dict:
     times, integ = [], []
     for _ in range(reps):
         t0 = time.perf_counter()
-        ds = sweep(base, "Omega", values, transient=500, record=200, steps_per_period=256, progress=False)
+        ds = sweep(base, "Omega", values, transient=500, periods=200, steps_per_period=256, progress=False)
         times.append(time.perf_counter() - t0)  # the whole call: Params per point, kernel, Dataset
         integ.append(ds.attrs["elapsed_s"])     # the integration alone
     out["sweep_times_s"] = times

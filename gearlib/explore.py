@@ -55,7 +55,8 @@ import ipywidgets as widgets
 from matplotlib.ticker import MaxNLocator
 
 from .analysis import classify, spectrum
-from .integrate import largest_lyapunov, simulate
+from .engine import largest_lyapunov
+from .integrate import simulate
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
 from . import plots as _plots
 from .plots import bifurcation as _bifurcation_figure
@@ -732,7 +733,7 @@ class Explorer:
             v = self.values()
             values = np.linspace(lo, hi, n)
             t0 = time.perf_counter()
-            ds = sweep(p, name, values, transient=self.bifurcation_transient, record=self.bifurcation_record,
+            ds = sweep(p, name, values, transient=self.bifurcation_transient, periods=self.bifurcation_record,
                        x0=v["x0"], v0=v["v0"], progress=False)
             elapsed = time.perf_counter() - t0
             self.bifurcation_data = ds

@@ -21,14 +21,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from .validate import choice
+
 __all__ = ["FRICTION_MODELS", "direction", "eta", "friction_forces", "friction_torques"]
 
 FRICTION_MODELS = ("paper", "ref29", "none")
 
 
 def _check_model(model):
-    if model not in FRICTION_MODELS:
-        raise ValueError(f"friction={model!r} is not a known friction model, allowed: {', '.join(FRICTION_MODELS)}")
+    choice("friction", model, FRICTION_MODELS, "friction model")
 
 
 def direction(gear, u, model="paper"):

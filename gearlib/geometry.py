@@ -28,24 +28,9 @@ from functools import cached_property
 
 import numpy as np
 
+from .validate import number
+
 __all__ = ["GearPair", "paper_gear"]
-
-
-def _check_number(name, value, lo=None, hi=None, lo_open=True, hi_open=True, integer=False):
-    """Raise ValueError naming the field, the value and the allowed range."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a number") from None
-    rng = f"{'(' if lo_open else '['}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{')' if hi_open else ']'}"
-    if not math.isfinite(v):
-        raise ValueError(f"{name}={value!r} must be finite, allowed range {rng}")
-    if integer and v != int(v):
-        raise ValueError(f"{name}={value!r} must be an integer")
-    if lo is not None and (v < lo or (lo_open and v == lo)):
-        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
-    if hi is not None and (v > hi or (hi_open and v == hi)):
-        raise ValueError(f"{name}={value!r} is out of range, allowed range {rng}")
 
 
 @dataclass(frozen=True)
@@ -79,17 +64,20 @@ class GearPair:
 
     def __post_init__(self):
         for name in ("z1", "z2"):
-            _check_number(name, getattr(self, name), lo=1, integer=True)
-        _check_number("module_mm", self.module_mm, lo=0)
-        _check_number("face_width_mm", self.face_width_mm, lo=0)
-        _check_number("pressure_angle_deg", self.pressure_angle_deg, lo=10, hi=35, lo_open=False, hi_open=False)
-        _check_number("addendum_coef", self.addendum_coef, lo=0)
-        _check_number("dedendum_coef", self.dedendum_coef, lo=self.addendum_coef)
-        _check_number("I1_kg_mm2", self.I1_kg_mm2, lo=0)
-        _check_number("I2_kg_mm2", self.I2_kg_mm2, lo=0)
-        _check_number("E_GPa", self.E_GPa, lo=0)
-        _check_number("nu", self.nu, lo=0, hi=0.5, lo_open=False)
-        _check_number("bore_ratio", self.bore_ratio, lo=0, hi=1)
+            z = getattr(self, name)
+            if isinstance(z, bool) or number(name, z, lo=1, lo_open=True) != int(z):
+                raise ValueError(f"{name}={z!r} must be an integer, allowed range (1, inf)")
+        opened = dict(lo_open=True, hi_open=True)
+        number("module_mm", self.module_mm, lo=0, **opened)
+        number("face_width_mm", self.face_width_mm, lo=0, **opened)
+        number("pressure_angle_deg", self.pressure_angle_deg, lo=10, hi=35)
+        number("addendum_coef", self.addendum_coef, lo=0, **opened)
+        number("dedendum_coef", self.dedendum_coef, lo=self.addendum_coef, **opened)
+        number("I1_kg_mm2", self.I1_kg_mm2, lo=0, **opened)
+        number("I2_kg_mm2", self.I2_kg_mm2, lo=0, **opened)
+        number("E_GPa", self.E_GPa, lo=0, **opened)
+        number("nu", self.nu, lo=0, hi=0.5, hi_open=True)
+        number("bore_ratio", self.bore_ratio, lo=0, hi=1, **opened)
         # ISO 21771: an unshifted pinion undercuts when z < 2 h_a* / sin^2(alpha).
         zmin = 2.0 * self.addendum_coef / math.sin(self.alpha) ** 2
         for name in ("z1", "z2"):

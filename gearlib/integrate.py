@@ -1,5 +1,5 @@
-"""Integration of eq. (17): ``simulate`` (reference scipy ``solve_ivp`` or the fast compiled RK4 kernel),
-the ``Response`` result, and the largest Lyapunov exponent.
+"""Integration of one parameter point: ``simulate`` (reference scipy ``solve_ivp`` or the fast compiled RK4
+kernel through ``gearlib.engine``) and its ``Response``.
 
 Solver settings are named module constants; results carry a status and a message like scipy's
 ``OdeResult`` instead of raising.
@@ -8,33 +8,26 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 from scipy.integrate import solve_ivp
 
-from . import kernels as _k
+from . import engine as _engine
+from .engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
+from .kernels import DIVERGENCE_LIMIT
 from .model import Params, coefficients, dynamic_load
+from .validate import choice, integer, number
 
-__all__ = ["simulate", "Response", "largest_lyapunov", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL",
-           "STEPS_PER_PERIOD", "SAMPLES_PER_PERIOD", "TRANSIENT", "PERIODS", "step_tables"]
+__all__ = ["simulate", "Response", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL", "SAMPLES_PER_PERIOD"]
 
 METHODS = ("reference", "fast")
 #: Reference integrator: scipy solve_ivp method and tolerances.
 REF_METHOD = "DOP853"
 REF_RTOL = 1e-10
 REF_ATOL = 1e-12
-#: Fast kernel: RK4 steps per mesh period (split among the smooth segments).
-STEPS_PER_PERIOD = 256
 #: Uniform output samples per mesh period in a Response.
 SAMPLES_PER_PERIOD = 64
-#: Default transient and recorded mesh periods.
-TRANSIENT = 500
-PERIODS = 200
-#: Lyapunov defaults: transient and averaging periods.
-LLE_TRANSIENT = 200
-LLE_PERIODS = 600
 #: Degree of the per-segment Chebyshev representation of K(u), D(u) used by the reference RHS.
 REF_CHEB_DEGREE = 40
 
@@ -68,10 +61,21 @@ class Response:
     samples_per_period: int
     final_state: tuple
     info: dict = field(default_factory=dict)
+    _lle: float | None = field(default=None, repr=False, compare=False)
 
     @property
     def success(self) -> bool:
         return self.status == 0
+
+    @property
+    def lle(self) -> float:
+        """Largest Lyapunov exponent per unit tau of the recorded motion: ``engine.largest_lyapunov`` from
+        the final state (LLE_TRANSIENT + LLE_PERIODS mesh periods, 256 steps per period), computed on first
+        access and kept; NaN for a run that did not succeed. ``analysis.classify`` reads it."""
+        if self._lle is None:
+            self._lle = (_engine.largest_lyapunov(self.params, *self.final_state) if self.success
+                         else math.nan)
+        return self._lle
 
     @property
     def u(self) -> np.ndarray:
@@ -83,66 +87,12 @@ class Response:
                 f"x=[{self.x_min:.4g}, {self.x_max:.4g}], Fk=[{self.Fk_min:.4g}, {self.Fk_max:.4g}])")
 
 
-def _int_arg(name, value, lo, hi):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
-        raise ValueError(f"{name}={value!r} is out of range, allowed: an integer in [{lo}, {hi}]")
-    return int(value)
-
-
-def _float_arg(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a number") from None
-    if not math.isfinite(v) or abs(v) > _k.DIVERGENCE_LIMIT:
-        raise ValueError(f"{name}={value!r} is out of range, allowed range (-{_k.DIVERGENCE_LIMIT:g}, {_k.DIVERGENCE_LIMIT:g})")
-    return v
-
-
-# ----------------------------------------------------------------------------- tables for the kernel
-@lru_cache(maxsize=64)
-def _tables_cached(gear, stiffness, friction, damping, mu, steps_per_period):
-    grid = _k.phase_grid(gear.mesh_breakpoints, steps_per_period)
-    p = Params(gear=gear, stiffness=stiffness, friction=friction, damping=damping, mu=mu)
-    K, D, C, Sn = _k.coefficient_tables(lambda u: coefficients(p, u), grid)
-    for a in (grid, K, D, C, Sn):
-        a.setflags(write=False)
-    return grid, K, D, C, Sn
-
-
-def step_tables(params: Params, steps_per_period: int = STEPS_PER_PERIOD):
-    """step_tables(params, steps_per_period=256) -> (grid, K, D, C, Sn)
-
-    The phase-aligned step grid and the coefficient tables on it (``kernels.coefficient_tables``); shared
-    (cached) by every point with the same gear, models, mu and grid."""
-    return _tables_cached(params.gear, params.stiffness, params.friction, params.damping, params.mu,
-                          int(steps_per_period))
-
-
-def point_arrays(plist):
-    """Per-point parameter arrays (T, 2 zeta, Fm, Fa Omega^2 cos phi, Fa Omega^2 sin phi, b) for the kernels."""
-    Om = np.array([p.Omega for p in plist])
-    A = np.array([p.Fa for p in plist]) * Om**2
-    ph = np.array([p.phi for p in plist])
-    return (2 * np.pi / Om, 2 * np.array([p.zeta for p in plist]), np.array([p.Fm for p in plist]),
-            A * np.cos(ph), A * np.sin(ph), np.array([p.b for p in plist]))
-
-
 # ----------------------------------------------------------------------------- fast method
 def _fast(params, transient, periods, x0, v0, Q, S):
-    grid, K, D, C, Sn = step_tables(params, S)
-    T, z2, Fm, Ac, As, b = point_arrays([params])
-    sj, sth = _k.sample_positions(grid, Q)
-    pX = np.empty((1, periods))
-    pV = np.empty((1, periods))
-    ext = np.empty((1, 4))
-    st = np.empty(1, np.int64)
-    fin = np.empty((1, 2))
-    sX = np.full((1, periods * Q), np.nan)
-    sV = np.full((1, periods * Q), np.nan)
-    _k.run_points(np.array([x0]), np.array([v0]), T, z2, Fm, Ac, As, b, grid, K, D, C, Sn,
-                  transient, periods, sj, sth, periods, pX, pV, ext, st, fin, sX, sV, 8)
-    return (pX[0], pV[0], ext[0], int(st[0]), fin[0], sX[0], sV[0])
+    r = _engine.run_batch([params], [x0], [v0], transient=transient, periods=periods, steps_per_period=S,
+                          samples_per_period=Q, series_periods=periods)
+    return (r["poincare_X"][0], r["poincare_V"][0], r["extremes"][0], int(r["status"][0]), r["final"][0],
+            r["series_X"][0], r["series_V"][0])
 
 
 # ----------------------------------------------------------------------------- reference method
@@ -236,7 +186,7 @@ def _reference(params, transient, periods, x0, v0, Q, rtol, atol):
                 t = t_end
             if status:
                 break
-        if status == 0 and not (np.all(np.isfinite(y)) and np.all(np.abs(y) < _k.DIVERGENCE_LIMIT)):
+        if status == 0 and not (np.all(np.isfinite(y)) and np.all(np.abs(y) < DIVERGENCE_LIMIT)):
             status = 1
         if status:
             if rec:
@@ -272,14 +222,12 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
     """
     if not isinstance(params, Params):
         raise ValueError(f"params={params!r} must be a gearlib.Params")
-    transient = _int_arg("transient", transient, 0, 10**7)
-    periods = _int_arg("periods", periods, 1, 10**6)
-    Q = _int_arg("samples_per_period", samples_per_period, 4, 4096)
-    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
-    x0 = _float_arg("x0", x0)
-    v0 = _float_arg("v0", v0)
-    if method not in METHODS:
-        raise ValueError(f"method={method!r} is not a known method, allowed: {', '.join(METHODS)}")
+    transient = integer("transient", transient, 0, 10**7)
+    periods = integer("periods", periods, 1, 10**6)
+    Q = integer("samples_per_period", samples_per_period, 4, 4096)
+    S = integer("steps_per_period", steps_per_period, 8, 65536)
+    x0, v0 = _engine.check_state(x0, v0)
+    choice("method", method, METHODS, "method")
     if periods * Q > 5e7:
         raise ValueError(f"periods*samples_per_period={periods * Q} is too large, allowed up to 5e7 samples")
     info = {}
@@ -288,8 +236,8 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
         xmin, xmax, fkmin, fkmax = ext
         info["steps_per_period"] = S
     else:
-        if not (0 < rtol < 1 and 0 < atol < 1):
-            raise ValueError(f"rtol={rtol!r}, atol={atol!r} out of range, allowed (0, 1)")
+        rtol = number("rtol", rtol, 0, 1, lo_open=True, hi_open=True)
+        atol = number("atol", atol, 0, 1, lo_open=True, hi_open=True)
         pX, pV, ext, status, fin, sX, sV, info = _reference(params, transient, periods, x0, v0, Q, rtol, atol)
         xmin, xmax = ext
         fkmin = fkmax = np.nan
@@ -312,38 +260,3 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
                     x_max=float(xmax), Fk_min=float(fkmin), Fk_max=float(fkmax), status=int(status),
                     message=STATUS_MESSAGES[int(status)], params=params, method=method, transient=transient,
                     periods=periods, samples_per_period=Q, final_state=(float(fin[0]), float(fin[1])), info=info)
-
-
-def largest_lyapunov(params: Params, x0: float = 0.0, v0: float = 0.0, transient: int = LLE_TRANSIENT,
-                     periods: int = LLE_PERIODS, steps_per_period: int = STEPS_PER_PERIOD) -> float:
-    """largest_lyapunov(params, x0=0.0, v0=0.0, transient=200, periods=600, steps_per_period=256) -> float
-
-    Largest Lyapunov exponent per unit dimensionless time tau, from the variational equations of the
-    piecewise-linear-in-X system integrated with the fast kernel (Benettin et al. 1980, renormalised
-    every mesh period; ``kernels.lyapunov_points``). NaN if the trajectory diverges.
-    """
-    transient = _int_arg("transient", transient, 0, 10**7)
-    periods = _int_arg("periods", periods, 1, 10**7)
-    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
-    x0 = _float_arg("x0", x0)
-    v0 = _float_arg("v0", v0)
-    return float(lyapunov_many([params], [x0], [v0], transient, periods, S)[0])
-
-
-def lyapunov_many(plist, x0, v0, transient=LLE_TRANSIENT, periods=LLE_PERIODS, steps_per_period=STEPS_PER_PERIOD):
-    """Largest Lyapunov exponents of many points (grouped by shared coefficient tables, parallel)."""
-    out = np.full(len(plist), np.nan)
-    x0 = np.asarray(x0, dtype=float)
-    v0 = np.asarray(v0, dtype=float)
-    groups = {}
-    for i, p in enumerate(plist):
-        groups.setdefault((p.gear, p.stiffness, p.friction, p.damping, p.mu), []).append(i)
-    for idx in groups.values():
-        grid, K, D, C, Sn = step_tables(plist[idx[0]], steps_per_period)
-        T, z2, Fm, Ac, As, b = point_arrays([plist[i] for i in idx])
-        lle = np.empty(len(idx))
-        st = np.empty(len(idx), np.int64)
-        _k.lyapunov_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                           grid, K, D, C, Sn, transient, periods, lle, st)
-        out[idx] = lle
-    return out

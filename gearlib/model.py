@@ -27,6 +27,7 @@ import numpy as np
 from . import friction as _friction
 from . import stiffness as _stiffness
 from .geometry import GearPair, paper_gear
+from .validate import choice, number
 
 __all__ = ["Params", "paper_params", "DAMPING_MODELS", "PAPER_LOADS", "backlash", "coefficients",
            "forcing", "rhs", "dynamic_load", "phase_of"]
@@ -44,27 +45,6 @@ OMEGA_MAX = 1e3
 FLOAT_FIELDS = {"Omega": (0.0, OMEGA_MAX, True), "zeta": (0.0, 10.0, False), "b": (0.0, 1e6, False),
                 "mu": (0.0, MU_MAX, False), "Fm": (-1e6, 1e6, False), "Fa": (0.0, 1e6, False),
                 "phi": (-1e3, 1e3, False), "b_n": (0.0, 1.0, True)}
-
-
-def _num(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
-    """Validate one float field; ValueError names the field, the value and the allowed range."""
-    def bad(what):
-        rng = (f"{'(' if lo_open or lo is None else '['}{'-inf' if lo is None else lo}, "
-               f"{'inf' if hi is None else hi}{')' if hi_open or hi is None else ']'}")
-        return ValueError(f"{name}={value!r} {what}, allowed range {rng}")
-    if isinstance(value, bool):
-        raise bad("is not a number")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise bad("is not a number") from None
-    if not math.isfinite(v):
-        raise bad("is not finite")
-    if lo is not None and (v < lo or (lo_open and v == lo)):
-        raise bad("is out of range")
-    if hi is not None and (v > hi or (hi_open and v == hi)):
-        raise bad("is out of range")
-    return v
 
 
 @lru_cache(maxsize=256)
@@ -104,18 +84,12 @@ class Params:
 
     def __post_init__(self):
         for k, (lo, hi, lo_open) in FLOAT_FIELDS.items():  # (frozen: normalise to float)
-            object.__setattr__(self, k, _num(k, getattr(self, k), lo=lo, hi=hi, lo_open=lo_open))
+            object.__setattr__(self, k, number(k, getattr(self, k), lo, hi, lo_open=lo_open))
         if not isinstance(self.gear, GearPair):
             raise ValueError(f"gear={self.gear!r} must be a gearlib.GearPair")
-        if self.stiffness not in _stiffness.STIFFNESS_MODELS:
-            raise ValueError(f"stiffness={self.stiffness!r} is not a known stiffness model, allowed: "
-                             f"{', '.join(_stiffness.STIFFNESS_MODELS)}")
-        if self.friction not in _friction.FRICTION_MODELS:
-            raise ValueError(f"friction={self.friction!r} is not a known friction model, allowed: "
-                             f"{', '.join(_friction.FRICTION_MODELS)}")
-        if self.damping not in DAMPING_MODELS:
-            raise ValueError(f"damping={self.damping!r} is not a known damping reading, allowed: "
-                             f"{', '.join(DAMPING_MODELS)}")
+        choice("stiffness", self.stiffness, _stiffness.STIFFNESS_MODELS, "stiffness model")
+        choice("friction", self.friction, _friction.FRICTION_MODELS, "friction model")
+        choice("damping", self.damping, DAMPING_MODELS, "damping reading")
         # eta_i must stay positive (a negative effective stiffness would be unphysical). Only lambda = -1
         # (after the pitch point, s in [p, eps]) can lower eta; the arm factor is linear in s, so its
         # largest value there is at an end of that interval.
@@ -137,7 +111,7 @@ class Params:
             new.__dict__.update(self.__dict__)
             for k, v in changes.items():
                 lo, hi, lo_open = FLOAT_FIELDS[k]
-                object.__setattr__(new, k, _num(k, v, lo=lo, hi=hi, lo_open=lo_open))
+                object.__setattr__(new, k, number(k, v, lo, hi, lo_open=lo_open))
             if "mu" in changes:
                 new._check_mu()
             return new
@@ -185,11 +159,11 @@ class Params:
         ``physical()``.
         """
         gear = paper_gear() if gear is None else gear
-        _num("rpm", rpm, lo=0.0, lo_open=True)
-        _num("torque_Nm", torque_Nm)
-        _num("backlash_um", backlash_um, lo=0.0)
-        _num("error_um", error_um, lo=0.0)
-        _num("b_n_um", b_n_um, lo=0.0, lo_open=True)
+        number("rpm", rpm, lo=0.0, lo_open=True)
+        number("torque_Nm", torque_Nm)
+        number("backlash_um", backlash_um, lo=0.0)
+        number("error_um", error_um, lo=0.0)
+        number("b_n_um", b_n_um, lo=0.0, lo_open=True)
         km = _stiffness.mean_mesh_stiffness(gear)
         wn = math.sqrt(km / gear.m_e)
         bn = b_n_um * 1e-6
@@ -207,8 +181,7 @@ def paper_params(load: str = "light", **changes) -> Params:
     scale the parameter identification supports (``docs/model.md``). ``changes`` are applied with
     ``Params.replace``.
     """
-    if load not in PAPER_LOADS:
-        raise ValueError(f"load={load!r} is not a paper load case, allowed: {', '.join(PAPER_LOADS)}")
+    choice("load", load, PAPER_LOADS, "paper load case")
     return Params(Omega=1.0, zeta=0.07, b=1.0, mu=0.07, **PAPER_LOADS[load]).replace(**changes)
 
 

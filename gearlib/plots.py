@@ -31,10 +31,14 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from . import analysis as _analysis
+from .analysis import IMPACT_STATES
+
 __all__ = [
     "STYLE",
     "IMPACT_STATES",
     "IMPACT_COLORS",
+    "poincare_markersize",
     "PARAM_SYMBOLS",
     "style",
     "new_figure",
@@ -91,8 +95,7 @@ STYLE = {
     "image.cmap": "viridis",
 }
 
-#: Canonical impact-state names (paper Section 2.1: states I, II, III) and their colours.
-IMPACT_STATES = ("none", "single-sided", "double-sided")
+#: Colours of the impact states (paper Section 2.1: states I, II, III; names ``analysis.IMPACT_STATES``).
 IMPACT_COLORS = {
     "none": "#1f5fa8",
     "single-sided": "#e08a12",
@@ -222,40 +225,6 @@ def _omega_of(response):
     raise ValueError("cannot determine Omega: response has neither params.Omega nor u")
 
 
-def _local_spectrum(tau, X, Omega, window="hann", remove_mean=True):
-    """One-sided amplitude spectrum, frequency in multiples of Omega (fallback for analysis.spectrum)."""
-    tau = np.asarray(tau, dtype=float)
-    x = np.asarray(X, dtype=float)
-    if remove_mean:
-        x = x - x.mean()
-    n = len(x)
-    if window in (None, "none", "boxcar", "rect"):
-        w = np.ones(n)
-    elif window == "hann":
-        w = np.hanning(n)
-    else:
-        w = np.asarray(getattr(np, window)(n), dtype=float)
-    amp = 2.0 * np.abs(np.fft.rfft(x * w)) / w.sum()
-    dt = (tau[-1] - tau[0]) / (n - 1)
-    freq = 2 * np.pi * np.fft.rfftfreq(n, d=dt) / Omega
-    return freq, amp
-
-
-def _spectrum(tau, X, Omega):
-    try:
-        from gearlib.analysis import spectrum as _spec
-    except ImportError:  # analysis module not there yet
-        _spec = _local_spectrum
-    return _spec(tau, X, Omega)
-
-
-def _n_distinct(points, rtol=1e-4):
-    """Number of distinct rows of points (relative tolerance of the spread)."""
-    scale = np.ptp(points, axis=0)
-    scale = np.where(scale > 0, scale, 1.0)
-    return len(np.unique(np.round(points / (scale * rtol)), axis=0))
-
-
 def _tail(tau, n_periods, Omega):
     """Boolean mask of the last n_periods mesh periods of tau."""
     tau = np.asarray(tau, dtype=float)
@@ -288,18 +257,11 @@ def _canonical_impact(value) -> str:
     return "unknown"
 
 
-def _impact_from_extremes(x_min, x_max, b):
-    """Paper Section 2.1: I none, II single-sided, III double-sided from x_min, x_max and b."""
-    x_min, x_max, b = np.broadcast_arrays(np.asarray(x_min, float), np.asarray(x_max, float),
-                                          np.asarray(b, float))
-    out = np.full(x_min.shape, "unknown", dtype=object)
-    ok = np.isfinite(x_min) & np.isfinite(x_max)
-    double = ok & (x_min < -b) & (x_max > b)
-    none = ok & ((x_min > b) | (x_max < -b))
-    out[ok] = "single-sided"
-    out[none] = "none"
-    out[double] = "double-sided"
-    return out
+def poincare_markersize(points) -> float:
+    """poincare_markersize(points) -> marker size [pt] for Poincare points: big for the few points of a
+    periodic orbit (``analysis.n_distinct`` <= 32), small for the clouds of chaos."""
+    nd = _analysis.n_distinct(points)
+    return 4.5 if nd <= 32 else (2.0 if nd <= 500 else 1.2)
 
 
 def _backlash_of(ds, param, b):
@@ -372,7 +334,7 @@ def response_panels(response, title=None, n_periods_wave=None, fmax=3.0, figsize
             bad = np.flatnonzero(~np.isfinite(X))
             n_ok = bad[0] if bad.size else len(X)  # finite leading part (a diverged run stops there)
             try:
-                freq, amp = _spectrum(tau[:n_ok], X[:n_ok], Omega)
+                freq, amp = _analysis.spectrum(tau[:n_ok], X[:n_ok], Omega)
             except ValueError:  # too short for one period, etc.
                 ax_s.text(0.5, 0.5, "no spectrum", transform=ax_s.transAxes, ha="center",
                           va="center", color=_ZERO)
@@ -392,8 +354,7 @@ def response_panels(response, title=None, n_periods_wave=None, fmax=3.0, figsize
         pc = np.asarray(getattr(response, "poincare", np.empty((0, 2))), dtype=float).reshape(-1, 2)
         pc = pc[np.all(np.isfinite(pc), axis=1)]
         if len(pc):
-            n_distinct = _n_distinct(pc)  # a period-p orbit repeats p points: draw them big
-            ms = 4.5 if n_distinct <= 32 else (2.0 if n_distinct <= 500 else 1.2)
+            ms = poincare_markersize(pc)
             ax_p.plot(pc[:, 0], pc[:, 1], ls="none", marker="o", ms=ms, mew=0, color=_POINCARE,
                       label="Poincaré", zorder=3)
         ax_p.set_xlabel("X")
@@ -490,8 +451,8 @@ def bifurcation(ds, param=None, color_by=None, ax=None, markersize=0.3, impact=N
             states = np.array([_canonical_impact(v)
                                for v in np.asarray(data["impact"].values, dtype=object).ravel()])
         elif data is not None and "x_min" in data and "x_max" in data:
-            states = _impact_from_extremes(data["x_min"].values, data["x_max"].values,
-                                           _backlash_of(data, param, b))
+            codes = _analysis.impact_codes(data["x_min"].values, data["x_max"].values, _backlash_of(data, param, b))
+            states = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "unknown")
         else:
             raise ValueError("color_by='impact' needs an 'impact' or 'x_min'/'x_max' variable "
                              "(or impact=...)")

@@ -53,12 +53,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, _decide, detect_period,
+from .analysis import (LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL, decide, detect_period,
                        impact_state)
-from .integrate import lyapunov_many
+from .engine import lyapunov_many, run_batch
 from .geometry import paper_gear
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
-from .sweeps import run_batch
 from .stiffness import STIFFNESS_MODELS
 
 __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "Resolution", "PUBLICATION", "QUICK", "INITIAL_STATES",
@@ -239,7 +238,7 @@ def _fmt(v):
 def _label(pts, lle):
     """Motion label ("P3", "chaos", "quasi-periodic") of Poincare points, given the LLE: the rule of
     ``analysis.classify`` (``analysis._decide``), without the 0-1 test where a finite LLE decides."""
-    kind, per, _ = _decide(pts, lle, LLE_CHAOS_THRESHOLD, PERIOD_RTOL, MAX_PERIOD, k01=False)
+    kind, per, _ = decide(pts, lle, LLE_CHAOS_THRESHOLD, PERIOD_RTOL, MAX_PERIOD, k01=False)
     return f"P{per}" if kind == "periodic" else ("chaos" if kind == "chaotic" else kind)
 
 
@@ -307,8 +306,9 @@ class _Engine:
         res = self.res
         S = res.steps_per_period
         P = len(keys)
-        out = run_batch(fields, X0, V0, transient, res.record, S, 4, 0)
-        pX, pV, ext, status, final = out["pX"], out["pV"], out["ext"], out["status"], out["final"]
+        out = run_batch(fields, X0, V0, transient=transient, periods=res.record, steps_per_period=S)
+        pX, pV, ext, status, final = (out["poincare_X"], out["poincare_V"], out["extremes"], out["status"],
+                                      out["final"])
         period = [None] * P
         lle_idx = []
         for i in range(P):
@@ -320,7 +320,8 @@ class _Engine:
         lle = np.full(P, np.nan)
         if lle_idx:  # one call; it groups the points by their tables
             plist = [_params_of(keys[i][0]) for i in lle_idx]
-            lle[lle_idx] = lyapunov_many(plist, final[lle_idx, 0], final[lle_idx, 1], 0, lle_periods, S)
+            lle[lle_idx] = lyapunov_many(plist, final[lle_idx, 0], final[lle_idx, 1], transient=0,
+                                          periods=lle_periods, steps_per_period=S)
         points = []
         for i in range(P):
             if status[i] != 0 or not np.all(np.isfinite(ext[i, :2])):

@@ -78,6 +78,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
 from gearlib.geometry import GearPair
+from gearlib.validate import choice
 
 __all__ = [
     "STIFFNESS_MODELS",
@@ -341,8 +342,7 @@ def single_pair_extremes(gear: GearPair, n: int = 2001):
 
 # ---------------------------------------------------------------------------------------- models
 def _check_model(model):
-    if model not in STIFFNESS_MODELS:
-        raise ValueError(f"stiffness={model!r} is not a known stiffness model, allowed: {', '.join(STIFFNESS_MODELS)}")
+    choice("stiffness", model, STIFFNESS_MODELS, "stiffness model")
 
 
 def _pe_pairs(gear: GearPair, u):

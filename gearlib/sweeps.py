@@ -1,187 +1,88 @@
 """Parameter sweeps as labelled data: ``sweep`` (one parameter) and ``sweep_grid`` (two parameters).
 
-A sweep integrates eq. (17) at every parameter value with the fast phase-aligned RK4 kernel
-(``gearlib.kernels.run_points``: all points advance together, the inner loop over points, in parallel over
-chunks of points) and returns an ``xarray.Dataset`` with dims (name, sample): Poincare X and X' once per mesh
-period (the sampling period follows the swept Omega), the extremes of X and of the dynamic load Fk over the
-integrator's steps, the impact state and a status per point; every parameter is an attribute and
+A sweep runs eq. (17) at every parameter value through the engine (``gearlib.engine.run``: the fast
+phase-aligned RK4 kernel, all points together, in parallel) and returns an ``xarray.Dataset`` with dims
+(name, sample): Poincare X and X' once per mesh period (the sampling period follows the swept Omega), the
+extremes of X and of the dynamic load Fk over the integrator's steps, the impact state
+(``analysis.impact_codes``) and a status per point; every parameter is an attribute and
 ``ds.to_netcdf(path)`` round-trips. A diverging point is marked (status 1, NaN data) and the sweep goes on.
-Every point is computed by the same arithmetic whatever the chunking, batching or thread count, so results
-are bit-identical.
+Results are bit-identical whatever the chunking, batching or thread count.
 
 ``start="continue-forward"`` / ``"continue-backward"`` seed each value from the previous value's final state
 (path following through coexisting attractors, as in a slow experiment); those runs are sequential.
 """
 from __future__ import annotations
 
-import math
-import time
-
 import numpy as np
 import xarray as xr
 
-from . import kernels as _k
-from .integrate import STEPS_PER_PERIOD, lyapunov_many, point_arrays, step_tables, _int_arg, _float_arg
-from .analysis import IMPACT_STATES as IMPACT_NAMES, _impact_codes
+from . import engine as _engine
+from .analysis import IMPACT_STATES, impact_codes
+from .engine import LLE_PERIODS, PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT, Points
 from .model import Params
+from .validate import choice, integer, renamed
 
-__all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "impact_codes"]
+__all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "RENAMED"]
 
 SWEEPABLE = ("Omega", "zeta", "b", "mu", "Fm", "Fa", "phi")
-START_MODES = ("zero", "continue-forward", "continue-backward")
 KEEP_MODES = ("poincare", "series")
-#: Show a progress bar when a sweep is estimated to take longer than this [s].
-PROGRESS_AFTER_S = 3.0
-#: Rough cost of one RK4 point-step on one core, for the progress estimate only [s].
-STEP_COST_S = 6e-9
-#: Points per batch when a progress bar is shown.
-BATCH = 512
+#: Keyword arguments of earlier versions, refused with the new name.
+RENAMED = {"record": "periods=", "lle_periods": "lle=N (N averaging periods; lle=True takes 300)"}
+#: Averaging periods of the Lyapunov exponent for ``lle=True``.
+SWEEP_LLE_PERIODS = 300
 
 
-def impact_codes(x_min, x_max, b):
-    """Impact state code per point by the paper's definitions (``analysis.impact_state``): 0 none,
-    1 single-sided, 2 double-sided; -1 where the extremes are not finite (a diverged point)."""
-    lo, hi, bb = np.broadcast_arrays(np.asarray(x_min, float), np.asarray(x_max, float), np.asarray(b, float))
-    ok = np.isfinite(lo) & np.isfinite(hi)
-    return np.where(ok, _impact_codes(np.where(ok, lo, 0.0), np.where(ok, hi, 0.0), bb), -1)
-
-
-def _check(name, values, start, keep):
-    if name not in SWEEPABLE:
-        raise ValueError(f"name={name!r} is not a sweepable parameter, allowed: {', '.join(SWEEPABLE)}")
+def _values(name, values):
+    choice("name", name, SWEEPABLE, "sweepable parameter")
     values = np.asarray(values, dtype=float).ravel()
     if values.size == 0:
         raise ValueError("values=[] is empty, allowed: at least one value")
-    if start not in START_MODES:
-        raise ValueError(f"start={start!r} is not a start mode, allowed: {', '.join(START_MODES)}")
-    if keep not in KEEP_MODES:
-        raise ValueError(f"keep={keep!r} is not a keep mode, allowed: {', '.join(KEEP_MODES)}")
     return values
 
 
-def run_batch(plist, x0, v0, transient, record, S, Q, n_series):
-    """run_batch(plist, x0, v0, transient, record, S, Q, n_series) -> dict of arrays
-
-    Run the sweep kernel on any list of points (Params, or objects with the same per-point fields and
-    table fields): grouped by shared coefficient tables, one parallel kernel call per group. Returns
-    pX, pV (P, record), ext (P, 4), status (P,), final (P, 2), sX, sV (P, n_series*Q)."""
-    P = len(plist)
-    out = {
-        "pX": np.full((P, record), np.nan), "pV": np.full((P, record), np.nan),
-        "ext": np.full((P, 4), np.nan), "status": np.zeros(P, np.int64), "final": np.full((P, 2), np.nan),
-        "sX": np.full((P, n_series * Q), np.nan), "sV": np.full((P, n_series * Q), np.nan),
-    }
-    groups = {}
-    for i, p in enumerate(plist):
-        groups.setdefault((p.gear, p.stiffness, p.friction, p.damping, p.mu), []).append(i)
-    for idx in groups.values():
-        idx = np.asarray(idx)
-        chunk = _k.chunk_size(idx.size, _k.numba_threads())
-        grid, K, D, C, Sn = step_tables(plist[idx[0]], S)
-        sj, sth = _k.sample_positions(grid, Q)
-        T, z2, Fm, Ac, As, b = point_arrays([plist[i] for i in idx])
-        n = idx.size
-        pX = np.empty((n, record)); pV = np.empty((n, record)); ext = np.empty((n, 4))
-        st = np.empty(n, np.int64); fin = np.empty((n, 2))
-        sX = np.full((n, n_series * Q), np.nan); sV = np.full((n, n_series * Q), np.nan)
-        _k.run_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                      grid, K, D, C, Sn, transient, record, sj, sth, n_series, pX, pV, ext, st, fin, sX, sV,
-                      chunk)
-        out["pX"][idx], out["pV"][idx], out["ext"][idx] = pX, pV, ext
-        out["status"][idx], out["final"][idx], out["sX"][idx], out["sV"][idx] = st, fin, sX, sV
-    return out
+def _points(params, name, values):
+    """The points of a one-parameter sweep: a ``Points`` batch when ``name`` is a per-point field (no Params
+    per value), else one validated Params per value (mu enters the coefficient tables)."""
+    if not isinstance(params, Params):
+        raise ValueError(f"params={params!r} must be a gearlib.Params")
+    if name in _engine.POINT_FIELDS:
+        return Points.of(params, **{name: values})
+    return [params.replace(**{name: float(v)}) for v in values]
 
 
-def _merge(parts, P, record, nsq):
-    out = {"pX": np.empty((P, record)), "pV": np.empty((P, record)), "ext": np.empty((P, 4)),
-           "status": np.empty(P, np.int64), "final": np.empty((P, 2)), "sX": np.empty((P, nsq)),
-           "sV": np.empty((P, nsq))}
-    for sl, r in parts:
-        for k in out:
-            out[k][sl] = r[k]
-    return out
+def _lle_periods(lle):
+    if lle is True:
+        return SWEEP_LLE_PERIODS
+    if lle is False or lle is None or lle == 0:
+        return 0
+    return integer("lle", lle, 1, 10**7)
 
 
-def _progress(total, show):
-    if not show:
-        return None
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:  # pragma: no cover
-        return None
-    return tqdm(total=total, unit="pt", desc="sweep")
-
-
-def _points(params, assignments):
-    """Params for each point; ValueError names the field and the value that is out of range."""
-    return [params.replace(**a) for a in assignments]
-
-
-def _execute(plist, transient, record, S, start, keep, x0, v0, series_periods, Q, progress):
-    P = len(plist)
-    n_series = min(series_periods, record) if keep == "series" else 0
-    est = P * (transient + record) * S * STEP_COST_S / max(1, _k.numba_threads())
-    show = progress if progress is not None else est > PROGRESS_AFTER_S
-    bar = _progress(P, show)
-    t0 = time.perf_counter()
-    if start == "zero":
-        X0 = np.full(P, x0, dtype=float)
-        V0 = np.full(P, v0, dtype=float)
-        parts = []
-        step = BATCH if bar is not None else P
-        for lo in range(0, P, step):
-            sl = slice(lo, min(P, lo + step))
-            parts.append((sl, run_batch(plist[sl], X0[sl], V0[sl], transient, record, S, Q, n_series)))
-            if bar is not None:
-                bar.update(sl.stop - sl.start)
-        res = _merge(parts, P, record, n_series * Q)
-    else:
-        order = range(P) if start == "continue-forward" else range(P - 1, -1, -1)
-        parts = []
-        x, v = float(x0), float(v0)
-        for i in order:
-            r = run_batch([plist[i]], np.array([x]), np.array([v]), transient, record, S, Q, n_series)
-            parts.append((slice(i, i + 1), r))
-            if r["status"][0] == 0:
-                x, v = r["final"][0]
-            else:  # after a divergence, restart the path from the initial state
-                x, v = float(x0), float(v0)
-            if bar is not None:
-                bar.update(1)
-        res = _merge(parts, P, record, n_series * Q)
-    if bar is not None:
-        bar.close()
-    res["elapsed"] = time.perf_counter() - t0
-    return res
-
-
-def _dataset(res, dims, coords, shape, plist, params, settings, Q, keep):
-    record = res["pX"].shape[1]
+def _dataset(res, dims, coords, shape, b, params, settings, Q, keep):
+    periods = res["poincare_X"].shape[1]
     rs = lambda a, *tail: a.reshape(*shape, *tail)  # noqa: E731
-    b = np.array([p.b for p in plist])
-    codes = impact_codes(res["ext"][:, 0], res["ext"][:, 1], b)
-    impact = np.array(["diverged" if c < 0 else IMPACT_NAMES[c] for c in codes], dtype=object)
+    ext = res["extremes"]
+    codes = impact_codes(ext[:, 0], ext[:, 1], b)
+    impact = np.array(["diverged" if c < 0 else IMPACT_STATES[c] for c in codes], dtype=object)
     data = {
-        "poincare_X": (dims + ("sample",), rs(res["pX"], record)),
-        "poincare_V": (dims + ("sample",), rs(res["pV"], record)),
-        "x_min": (dims, rs(res["ext"][:, 0])), "x_max": (dims, rs(res["ext"][:, 1])),
-        "Fk_min": (dims, rs(res["ext"][:, 2])), "Fk_max": (dims, rs(res["ext"][:, 3])),
+        "poincare_X": (dims + ("sample",), rs(res["poincare_X"], periods)),
+        "poincare_V": (dims + ("sample",), rs(res["poincare_V"], periods)),
+        "x_min": (dims, rs(ext[:, 0])), "x_max": (dims, rs(ext[:, 1])),
+        "Fk_min": (dims, rs(ext[:, 2])), "Fk_max": (dims, rs(ext[:, 3])),
         "status": (dims, rs(res["status"])), "impact": (dims, rs(impact).astype(str)),
         "final_X": (dims, rs(res["final"][:, 0])), "final_V": (dims, rs(res["final"][:, 1])),
     }
     if keep == "series":
-        nsq = res["sX"].shape[1]
-        data["X_series"] = (dims + ("t",), rs(res["sX"], nsq))
-        data["V_series"] = (dims + ("t",), rs(res["sV"], nsq))
+        nsq = res["series_X"].shape[1]
+        data["X_series"] = (dims + ("t",), rs(res["series_X"], nsq))
+        data["V_series"] = (dims + ("t",), rs(res["series_V"], nsq))
         coords = dict(coords, u=("t", np.arange(nsq) / Q))
-    ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(record)))
-    attrs = {}
-    for k, v in params.as_dict().items():
-        attrs[k] = v if isinstance(v, (int, float, str)) else str(v)
+    ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(periods)))
+    attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
     attrs.update(settings)
     attrs["swept"] = ",".join(dims)
     attrs["status_meaning"] = "0 ok, 1 diverged"
-    attrs["elapsed_s"] = float(res["elapsed"])
+    attrs["elapsed_s"] = float(res["elapsed_s"])
     ds.attrs = attrs
     ds["poincare_X"].attrs["long_name"] = "X at integer mesh phase (Poincare section)"
     if "u" in ds.coords:
@@ -189,86 +90,102 @@ def _dataset(res, dims, coords, shape, plist, params, settings, Q, keep):
     return ds
 
 
-def sweep(params: Params, name: str, values, transient: int = 500, record: int = 200,
+def _b_of(points):
+    return points.field("b") if isinstance(points, Points) else np.array([p.b for p in points])
+
+
+def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods: int = PERIODS,
           steps_per_period: int = STEPS_PER_PERIOD, start: str = "zero", keep: str = "poincare", *,
           x0: float = 0.0, v0: float = 0.0, series_periods: int = 64, samples_per_period: int = 32,
-          lle: bool = False, lle_periods: int = 300, progress=None, client=None) -> xr.Dataset:
-    """sweep(params, name, values, transient=500, record=200, steps_per_period=256, start="zero",
+          lle=False, progress=None, client=None, **old) -> xr.Dataset:
+    """sweep(params, name, values, transient=500, periods=200, steps_per_period=256, start="zero",
     keep="poincare", *, x0=0.0, v0=0.0, series_periods=64, samples_per_period=32, lle=False,
-    lle_periods=300, progress=None, client=None) -> xarray.Dataset
+    progress=None, client=None) -> xarray.Dataset
 
     Integrate eq. (17) at every value of parameter ``name`` (one of ``SWEEPABLE``) with the other fields of
-    ``params``: ``transient`` mesh periods discarded, ``record`` recorded (one Poincare point each).
+    ``params``: ``transient`` mesh periods discarded, ``periods`` recorded (one Poincare point each).
     ``start``: "zero" (every point from (x0, v0), parallel), "continue-forward" / "continue-backward"
     (each value from the previous value's final state). ``keep="series"`` also stores X, X' over the last
     ``series_periods`` periods at ``samples_per_period`` uniform samples per period (for spectra).
-    ``lle=True`` adds the largest Lyapunov exponent per point (``lle`` variable, per unit tau).
+    ``lle``: False, True (the largest Lyapunov exponent of every point over 300 periods from its final
+    state, variable ``lle``, per unit tau) or the number of averaging periods.
     ``progress``: None (a tqdm bar for sweeps estimated longer than a few seconds), True or False.
     ``client``: a ``dask.distributed.Client`` to spread a "zero"-start sweep over its workers in chunks
     (results are identical to a local run).
     Returns a Dataset with dims (name, sample): poincare_X, poincare_V, x_min, x_max, Fk_min, Fk_max,
     status, impact, final_X, final_V (+ X_series, V_series over (name, t), lle).
     """
-    values = _check(name, values, start, keep)
-    transient = _int_arg("transient", transient, 0, 10**7)
-    record = _int_arg("record", record, 1, 10**6)
-    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
-    Q = _int_arg("samples_per_period", samples_per_period, 4, 4096)
-    series_periods = _int_arg("series_periods", series_periods, 1, 10**6)
-    x0 = _float_arg("x0", x0)
-    v0 = _float_arg("v0", v0)
-    plist = _points(params, [{name: float(v)} for v in values])
+    renamed(old, RENAMED, "sweep")
+    values = _values(name, values)
+    choice("start", start, START_MODES, "start mode")
+    choice("keep", keep, KEEP_MODES, "keep mode")
+    transient = integer("transient", transient, 0, 10**7)
+    periods = integer("periods", periods, 1, 10**6)
+    S = integer("steps_per_period", steps_per_period, 8, 65536)
+    Q = integer("samples_per_period", samples_per_period, 4, 4096)
+    series_periods = integer("series_periods", series_periods, 1, 10**6)
+    n_lle = _lle_periods(lle)
+    x0, v0 = _engine.check_state(x0, v0)
+    points = _points(params, name, values)
     if client is not None:
         if start != "zero":
             raise ValueError(f"start={start!r} cannot run on a dask client, allowed there: 'zero'")
-        return _sweep_dask(client, params, name, values, transient, record, S, keep, x0, v0,
-                           series_periods, Q, lle, lle_periods)
-    res = _execute(plist, transient, record, S, start, keep, x0, v0, series_periods, Q, progress)
-    settings = {"name": name, "transient": transient, "record": record, "steps_per_period": S, "start": start,
+        return _sweep_dask(client, params, name, values, dict(
+            transient=transient, periods=periods, steps_per_period=S, keep=keep, x0=x0, v0=v0,
+            series_periods=series_periods, samples_per_period=Q, lle=n_lle))
+    n_series = min(series_periods, periods) if keep == "series" else 0
+    res = _engine.run(points, x0, v0, transient=transient, periods=periods, steps_per_period=S, start=start,
+                      samples_per_period=Q, series_periods=n_series, progress=progress)
+    settings = {"name": name, "transient": transient, "periods": periods, "steps_per_period": S, "start": start,
                 "keep": keep, "x0": x0, "v0": v0, "samples_per_period": Q}
-    ds = _dataset(res, (name,), {name: values}, (values.size,), plist, params, settings, Q, keep)
-    if lle:
-        ds["lle"] = ((name,), lyapunov_many(plist, res["final"][:, 0], res["final"][:, 1], 0, lle_periods, S))
-        ds.attrs["lle_periods"] = lle_periods
+    ds = _dataset(res, (name,), {name: values}, (values.size,), _b_of(points), params, settings, Q, keep)
+    if n_lle:
+        ds["lle"] = ((name,), _engine.lyapunov_many(points, res["final"][:, 0], res["final"][:, 1], transient=0,
+                                                    periods=n_lle, steps_per_period=S))
+        ds.attrs["lle_periods"] = n_lle
     return ds
 
 
-def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transient: int = 500,
-               record: int = 100, steps_per_period: int = STEPS_PER_PERIOD, *, x0: float = 0.0,
-               v0: float = 0.0, progress=None) -> xr.Dataset:
-    """sweep_grid(params, name1, values1, name2, values2, transient=500, record=100,
+def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transient: int = TRANSIENT,
+               periods: int = 100, steps_per_period: int = STEPS_PER_PERIOD, *, x0: float = 0.0,
+               v0: float = 0.0, progress=None, **old) -> xr.Dataset:
+    """sweep_grid(params, name1, values1, name2, values2, transient=500, periods=100,
     steps_per_period=256, *, x0=0.0, v0=0.0, progress=None) -> xarray.Dataset
 
     A 2-D parameter map: every (value1, value2) pair from (x0, v0); dims (name1, name2, sample), the same
     variables as ``sweep``."""
-    v1 = _check(name1, values1, "zero", "poincare")
-    v2 = _check(name2, values2, "zero", "poincare")
+    renamed(old, RENAMED, "sweep_grid")
+    v1 = _values(name1, values1)
+    v2 = _values(name2, values2)
     if name1 == name2:
         raise ValueError(f"name2={name2!r} must differ from name1")
-    transient = _int_arg("transient", transient, 0, 10**7)
-    record = _int_arg("record", record, 1, 10**6)
-    S = _int_arg("steps_per_period", steps_per_period, 8, 65536)
-    plist = _points(params, [{name1: float(a), name2: float(c)} for a in v1 for c in v2])
-    res = _execute(plist, transient, record, S, "zero", "poincare", x0, v0, 1, 4, progress)
-    settings = {"name": f"{name1},{name2}", "transient": transient, "record": record, "steps_per_period": S,
+    transient = integer("transient", transient, 0, 10**7)
+    periods = integer("periods", periods, 1, 10**6)
+    S = integer("steps_per_period", steps_per_period, 8, 65536)
+    x0, v0 = _engine.check_state(x0, v0)
+    if name1 in _engine.POINT_FIELDS and name2 in _engine.POINT_FIELDS:
+        a, c = np.meshgrid(v1, v2, indexing="ij")
+        points = Points.of(params, **{name1: a.ravel(), name2: c.ravel()})
+    else:
+        points = [params.replace(**{name1: float(a), name2: float(c)}) for a in v1 for c in v2]
+    res = _engine.run(points, x0, v0, transient=transient, periods=periods, steps_per_period=S, progress=progress)
+    settings = {"name": f"{name1},{name2}", "transient": transient, "periods": periods, "steps_per_period": S,
                 "start": "zero", "keep": "poincare", "x0": x0, "v0": v0}
-    return _dataset(res, (name1, name2), {name1: v1, name2: v2}, (v1.size, v2.size), plist, params,
+    return _dataset(res, (name1, name2), {name1: v1, name2: v2}, (v1.size, v2.size), _b_of(points), params,
                     settings, 4, "poincare")
 
 
-def _sweep_chunk(params, name, values, transient, record, S, keep, x0, v0, series_periods, Q, lle, lle_periods):
-    return sweep(params, name, values, transient, record, S, "zero", keep, x0=x0, v0=v0,
-                 series_periods=series_periods, samples_per_period=Q, lle=lle, lle_periods=lle_periods,
-                 progress=False)
+def _sweep_chunk(params, name, values, kw):
+    kw = dict(kw)
+    return sweep(params, name, values, kw.pop("transient"), kw.pop("periods"), kw.pop("steps_per_period"), "zero",
+                 kw.pop("keep"), progress=False, **kw)
 
 
-def _sweep_dask(client, params, name, values, transient, record, S, keep, x0, v0, series_periods, Q, lle,
-                lle_periods):
+def _sweep_dask(client, params, name, values, kw):
     n_workers = max(1, len(client.scheduler_info().get("workers", {})))
     nchunks = max(1, min(values.size, 4 * n_workers))
-    chunks = np.array_split(values, nchunks)
-    futures = [client.submit(_sweep_chunk, params, name, c, transient, record, S, keep, x0, v0,
-                             series_periods, Q, lle, lle_periods, pure=False) for c in chunks if c.size]
+    chunks = [c for c in np.array_split(values, nchunks) if c.size]
+    futures = [client.submit(_sweep_chunk, params, name, c, kw, pure=False) for c in chunks]
     parts = client.gather(futures)
     ds = xr.concat(parts, dim=name)
     ds.attrs = dict(parts[0].attrs)

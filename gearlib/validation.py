@@ -25,6 +25,7 @@ from numpy.polynomial import chebyshev as _cheb
 from scipy.integrate import solve_ivp
 
 from . import stiffness as _stiffness
+from .integrate import simulate
 
 __all__ = ["kahraman_singh", "compare_ks", "KS_RTOL", "KS_ATOL", "KS_DEGREE"]
 
@@ -117,8 +118,6 @@ def compare_ks(params, periods=60, samples_per_period=64, steps_per_period=256):
     ``max_abs`` (largest |X_gearlib - X_KS|), ``rel`` (max_abs over the peak-to-peak of X_KS), ``ptp``,
     and the two series ``tau``, ``X``, ``X_ks``.
     """
-    from .integrate import simulate
-
     p0 = params.replace(mu=0.0, friction="none")
     r = simulate(p0, transient=0, periods=int(periods), method="fast", samples_per_period=samples_per_period,
                  steps_per_period=steps_per_period)

@@ -1,6 +1,8 @@
 """gearlib.analysis on synthetic data only (no integrator)."""
 import ast
 import math
+import os
+import subprocess
 import sys
 import types
 from pathlib import Path
@@ -336,22 +338,38 @@ def test_classify_diverged():
     assert (m.kind, m.label, m.period, m.impact) == ("diverged", "diverged", None, None)
 
 
-def test_classify_calls_largest_lyapunov_lazily(monkeypatch):
-    calls = []
+def test_classify_reads_the_exponent_from_the_result():
+    class WithLle:
+        def __init__(self, r):
+            self.__dict__.update(r.__dict__)
+            self.reads = 0
 
-    def largest_lyapunov(params, x0, v0):
-        calls.append((params, x0, v0))
-        return -0.1
-
-    fake = types.ModuleType("gearlib.integrate")
-    fake.largest_lyapunov = largest_lyapunov
-    monkeypatch.setitem(sys.modules, "gearlib.integrate", fake)
-    import gearlib
-    monkeypatch.setattr(gearlib, "integrate", fake, raising=False)
-    r = fake_response(periodic_points(1, 50))
+        @property
+        def lle(self):
+            self.reads += 1
+            return -0.1
+    r = WithLle(fake_response(periodic_points(1, 50)))
     m = classify(r)
-    assert m.label == "P1" and m.lle == -0.1
-    assert calls == [(r.params, 0.5, -0.25)]
+    assert m.label == "P1" and m.lle == -0.1 and r.reads == 1
+    with pytest.raises(TypeError, match="lle="):
+        classify(fake_response(periodic_points(1, 50)))  # no .lle and no lle= argument
+
+
+def test_analysis_never_imports_the_integrator():
+    """gearlib/analysis.py loaded on its own (not through the package) pulls in neither numba nor scipy's
+    integrators: it is a module of functions of results."""
+    code = ("import sys, importlib.util; spec = importlib.util.spec_from_file_location('a', "
+            f"{os.path.join(os.path.dirname(gearlib_analysis_file()), 'analysis.py')!r}); "
+            "m = importlib.util.module_from_spec(spec); sys.modules['a'] = m; spec.loader.exec_module(m); "
+            "print('numba' in sys.modules, 'scipy.integrate' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "False"]
+
+
+def gearlib_analysis_file():
+    import gearlib.analysis
+    return gearlib.analysis.__file__
 
 
 # ----------------------------------------------------------------------------------------- sweep_labels

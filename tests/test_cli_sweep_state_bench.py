@@ -45,12 +45,12 @@ def test_bad_arguments_one_line_error(args, field):
 def test_sweep_writes_netcdf(tmp_path):
     out = tmp_path / "f.nc"
     r = _cli("sweep", "--load", "light", "--param", "Omega", "--start", "0.5", "--stop", "1.5", "--num", "12",
-             "--transient", "50", "--record", "10", "--out", str(out), "--quiet")
+             "--transient", "50", "--periods", "10", "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)
     assert summary["num"] == 12 and summary["diverged"] == 0
     ds = xr.load_dataset(out)
-    ref = gl.sweep(gl.paper_params("light"), "Omega", np.linspace(0.5, 1.5, 12), transient=50, record=10,
+    ref = gl.sweep(gl.paper_params("light"), "Omega", np.linspace(0.5, 1.5, 12), transient=50, periods=10,
                    progress=False)
     assert np.array_equal(ds.poincare_X.values, ref.poincare_X.values)
 
@@ -70,9 +70,9 @@ def test_sweep_on_dask_client_equals_local():
     distributed = pytest.importorskip("distributed")
     values = np.linspace(0.4, 1.6, 10)
     p = gl.paper_params("light")
-    local = gl.sweep(p, "Omega", values, transient=40, record=8, progress=False)
+    local = gl.sweep(p, "Omega", values, transient=40, periods=8, progress=False)
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as c:
-        remote = gl.sweep(p, "Omega", values, transient=40, record=8, client=c)
+        remote = gl.sweep(p, "Omega", values, transient=40, periods=8, client=c)
     assert remote.attrs["dask_chunks"] >= 2
     for v in ("poincare_X", "poincare_V", "x_min", "x_max", "status"):
         assert np.array_equal(local[v].values, remote[v].values), v

@@ -10,7 +10,7 @@ pytest.importorskip("ipywidgets")
 import gearlib  # noqa: E402
 from gearlib import explore  # noqa: E402
 from gearlib.analysis import classify  # noqa: E402
-from gearlib.integrate import largest_lyapunov, simulate  # noqa: E402
+from gearlib import largest_lyapunov, simulate  # noqa: E402
 from gearlib.model import PAPER_LOADS, paper_params  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

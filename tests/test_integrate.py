@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 import gearlib as gl
-from gearlib import integrate, kernels
-from gearlib.sweeps import impact_codes
+from gearlib import engine, integrate, kernels
+from gearlib.kernels import steps as kernel_steps
+from gearlib.analysis import impact_codes
 
 LIGHT = gl.paper_params("light")
 HEAVY = gl.paper_params("heavy")
@@ -170,13 +171,13 @@ def test_without_breakpoint_alignment_the_kernel_is_first_order(no_impact_refere
     """The same kernel on a uniform phase grid (steps straddle the stiffness/friction jumps) converges at
     first order only, with errors ~1e-3 at 256 steps: the alignment of the grid is what buys order 4."""
     p, x0, v0, ref = no_impact_reference
-    integrate._tables_cached.cache_clear()
+    engine._tables_cached.cache_clear()
     try:
         with monkeypatch.context() as m:
             m.setattr(kernels, "phase_grid", lambda bp, S: np.linspace(0.0, 1.0, int(S) + 1))
             errs = _fast_errors(p, x0, v0, ref, 3)
     finally:
-        integrate._tables_cached.cache_clear()
+        engine._tables_cached.cache_clear()
     # the error no longer falls like h^4: over three doublings (64 -> 512) it drops by less than 64 (order
     # < 2; measured: ~6, erratic because it depends on where the jumps fall inside the steps; fourth order
     # would give 4096), and at 256 steps it is hundreds of times the aligned kernel's error
@@ -316,7 +317,7 @@ def test_fast_bit_identical_whatever_threads_and_chunking():
     import numba
     p = LIGHT
     vals = np.linspace(0.3, 2.0, 300)
-    kw = dict(transient=60, record=8, progress=False)
+    kw = dict(transient=60, periods=8, progress=False)
     nt = min(2, numba.config.NUMBA_NUM_THREADS)
     old = numba.get_num_threads()
     try:
@@ -345,7 +346,7 @@ def test_fma_primitive_rounds_once():
 
     @njit
     def f(a, b, c):
-        return kernels._fma(a, b, c)
+        return kernel_steps._fma(a, b, c)
 
     e = 2.0 ** -30
     assert (1 + e) * (1 - e) - 1 == 0.0
@@ -360,8 +361,8 @@ def test_crossing_is_located_once_per_kink():
     not be split again at a spurious re-crossing next to its start (it was, for about half of all crossing
     steps, before ``_may_recross``): on a single-sided impact orbit every step with a crossing has one."""
     p = LIGHT.replace(Omega=1.0)
-    grid, K, D, C, Sn = integrate.step_tables(p, 256)
-    T, z2, Fm, Ac, As, b = integrate.point_arrays([p])
+    grid, K, D, C, Sn = engine.step_tables(p, 256)
+    T, z2, Fm, Ac, As, b = engine.point_arrays([p])
     r = gl.simulate(p, 300, 1, method="fast")
     x, v = r.poincare[0]
     ext = np.empty(3)

@@ -7,7 +7,7 @@ import pytest
 
 import gearlib as gl
 from gearlib.analysis import LLE_CHAOS_THRESHOLD, classify
-from gearlib.integrate import largest_lyapunov
+from gearlib.engine import largest_lyapunov
 
 
 def _linear(zeta, Omega=0.9):

@@ -5,10 +5,10 @@ import pytest
 import xarray as xr
 
 import gearlib as gl
-from gearlib import sweeps
+from gearlib import analysis, sweeps
 
 LIGHT = gl.paper_params("light")
-KW = dict(transient=40, record=6, progress=False)
+KW = dict(transient=40, periods=6, progress=False)
 VARS = ("poincare_X", "poincare_V", "x_min", "x_max", "Fk_min", "Fk_max", "status", "impact", "final_X", "final_V")
 
 
@@ -37,14 +37,14 @@ def test_dims_vars_attrs(omega_sweep):
         assert f in ds.attrs, f
         assert ds.attrs[f] == getattr(LIGHT, f), f
     assert ds.attrs["gear_z1"] == 25 and ds.attrs["gear_module_mm"] == 5.0
-    for k, v in dict(name="Omega", transient=40, record=6, steps_per_period=256, start="zero",
+    for k, v in dict(name="Omega", transient=40, periods=6, steps_per_period=256, start="zero",
                      keep="poincare").items():
         assert ds.attrs[k] == v, k
 
 
 def test_impact_matches_extremes(omega_sweep):
     _, ds = omega_sweep
-    codes = sweeps.impact_codes(ds["x_min"].values, ds["x_max"].values, LIGHT.b)
+    codes = analysis.impact_codes(ds["x_min"].values, ds["x_max"].values, LIGHT.b)
     names = np.array(["none", "single-sided", "double-sided"])[codes]
     np.testing.assert_array_equal(ds["impact"].values, names)
 
@@ -52,7 +52,7 @@ def test_impact_matches_extremes(omega_sweep):
 def test_impact_codes_definitions():
     b = 1.0
     np.testing.assert_array_equal(
-        sweeps.impact_codes([1.1, -3.0, 0.5, -2.0, -1.5, np.nan], [2.0, -1.2, 2.0, 0.5, 1.5, 1.0], b),
+        analysis.impact_codes([1.1, -3.0, 0.5, -2.0, -1.5, np.nan], [2.0, -1.2, 2.0, 0.5, 1.5, 1.0], b),
         [0, 0, 1, 1, 2, -1])
 
 
@@ -72,7 +72,7 @@ def test_series_keep_and_round_trip(tmp_path):
     ds = gl.sweep(LIGHT, "Omega", [0.8, 1.2], keep="series", series_periods=4, samples_per_period=16, **KW)
     assert ds["X_series"].dims == ("Omega", "t") and ds["X_series"].shape == (2, 64)
     np.testing.assert_allclose(ds["u"].values, np.arange(64) / 16)
-    # the first series sample of each recorded period is the Poincare point (record=6, series over the last 4)
+    # the first series sample of each recorded period is the Poincare point (periods=6, series over the last 4)
     np.testing.assert_allclose(ds["X_series"].values[:, ::16], ds["poincare_X"].values[:, 2:], rtol=0, atol=1e-12)
     path = tmp_path / "series.nc"
     ds.to_netcdf(path)
@@ -122,11 +122,11 @@ def test_continuation_seeding(start):
 @pytest.mark.parametrize("kw, field", [
     (dict(name="omega"), "name"), (dict(name="gear"), "name"), (dict(start="middle"), "start"),
     (dict(keep="all"), "keep"), (dict(values=[]), "values"), (dict(transient=-1), "transient"),
-    (dict(record=0), "record"), (dict(steps_per_period=2), "steps_per_period"),
+    (dict(periods=0), "periods"), (dict(steps_per_period=2), "steps_per_period"),
     (dict(x0=float("nan")), "x0"), (dict(values=[1.0, -1.0]), "Omega"), (dict(values=[1.0, float("nan")]), "Omega"),
 ])
 def test_bad_arguments(kw, field):
-    args = dict(params=LIGHT, name="Omega", values=[1.0], transient=1, record=1, progress=False)
+    args = dict(params=LIGHT, name="Omega", values=[1.0], transient=1, periods=1, progress=False)
     args.update(kw)
     with pytest.raises(ValueError) as exc:
         gl.sweep(**args)
@@ -135,9 +135,9 @@ def test_bad_arguments(kw, field):
 
 def test_progress_false_and_true_give_same_results(capsys):
     vals = np.linspace(0.6, 1.4, 5)
-    a = gl.sweep(LIGHT, "Omega", vals, transient=20, record=4, progress=False)
+    a = gl.sweep(LIGHT, "Omega", vals, transient=20, periods=4, progress=False)
     assert capsys.readouterr().err == ""  # no bar
-    b = gl.sweep(LIGHT, "Omega", vals, transient=20, record=4, progress=True)
+    b = gl.sweep(LIGHT, "Omega", vals, transient=20, periods=4, progress=True)
     np.testing.assert_array_equal(a["poincare_X"].values, b["poincare_X"].values)
 
 
@@ -146,7 +146,7 @@ def test_diverging_point_is_marked_and_the_sweep_goes_on():
     p = LIGHT.replace(zeta=0.0, Fm=0.0, Fa=0.0)
     vals = [1.5, 2.0, 2.5]
     for start in ("zero", "continue-forward"):
-        ds = gl.sweep(p, "Omega", vals, transient=0, record=100, x0=1e4, start=start, progress=False)
+        ds = gl.sweep(p, "Omega", vals, transient=0, periods=100, x0=1e4, start=start, progress=False)
         np.testing.assert_array_equal(ds["status"].values, [0, 1, 0])
         assert ds["impact"].values[1] == "diverged"
         assert np.all(np.isnan(ds["poincare_X"].values[1, -1])) and np.isnan(ds["final_X"].values[1])
@@ -160,14 +160,14 @@ def test_diverging_point_is_marked_and_the_sweep_goes_on():
 def test_sweep_grid_shape_and_values():
     v1 = [0.8, 1.0, 1.2]
     v2 = [0.5, 1.0]
-    ds = sweeps.sweep_grid(LIGHT, "Omega", v1, "b", v2, transient=30, record=4, progress=False)
+    ds = sweeps.sweep_grid(LIGHT, "Omega", v1, "b", v2, transient=30, periods=4, progress=False)
     assert dict(ds.sizes) == {"Omega": 3, "b": 2, "sample": 4}
     assert ds["poincare_X"].dims == ("Omega", "b", "sample") and ds["status"].dims == ("Omega", "b")
     np.testing.assert_array_equal(ds["Omega"].values, v1)
     np.testing.assert_array_equal(ds["b"].values, v2)
     r = gl.simulate(LIGHT.replace(Omega=1.2, b=0.5), 30, 4, method="fast")
     np.testing.assert_array_equal(ds["poincare_X"].values[2, 0], r.poincare[:, 0])
-    codes = sweeps.impact_codes(ds["x_min"].values, ds["x_max"].values, np.array(v2)[None, :])
+    codes = analysis.impact_codes(ds["x_min"].values, ds["x_max"].values, np.array(v2)[None, :])
     np.testing.assert_array_equal(ds["impact"].values, np.array(["none", "single-sided", "double-sided"])[codes])
     with pytest.raises(ValueError, match="name2="):
         sweeps.sweep_grid(LIGHT, "b", v1, "b", v2)

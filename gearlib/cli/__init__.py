@@ -1,0 +1,73 @@
+"""Command line interface: ``python -m gearlib <subcommand> ...`` (also the ``gearlib`` console script).
+
+One module per subcommand in this package (``geometry``, ``state``, ``sweep``, ``bench``, ...). Each defines
+``register(subparsers)``, which adds its parser and sets ``func`` (a callable taking the parsed
+``argparse.Namespace`` and returning an exit code) with ``parser.set_defaults(func=...)``, and an integer
+``ORDER`` (its place in ``--help``). ``build_parser`` finds them all: to add a subcommand, add a module.
+Options shared by several subcommands (the model parameters, with defaults from ``paper_params(--load)``)
+are in ``options``.
+
+Errors: bad arguments and invalid values exit with status 2 and print one line ``error: <message>`` on
+stderr (no usage dump, no traceback).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+__all__ = ["main", "build_parser", "CLIError", "subcommand_modules"]
+
+
+class CLIError(Exception):
+    """An error reported to the user as one ``error: ...`` line (exit status 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr (``error: <message>``), exit status 2."""
+
+    def error(self, message):
+        raise CLIError(message)
+
+
+def subcommand_modules() -> list:
+    """subcommand_modules() -> the modules of this package that define ``register``, in ``ORDER``."""
+    mods = []
+    for info in pkgutil.iter_modules(__path__):
+        m = importlib.import_module(f"{__name__}.{info.name}")
+        if hasattr(m, "register"):
+            mods.append(m)
+    return sorted(mods, key=lambda m: (getattr(m, "ORDER", 100), m.__name__))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """build_parser() -> argparse.ArgumentParser with every subcommand of this package registered."""
+    parser = _Parser(prog="python -m gearlib",
+                     description="gearlib: spur gear pair with friction, backlash and time-varying mesh stiffness")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for m in subcommand_modules():
+        m.register(sub)
+    return parser
+
+
+def _one_line(message) -> str:
+    return " ".join(str(message).split())
+
+
+def main(argv=None) -> int:
+    """main(argv=None) -> int
+
+    Parse ``argv`` (default ``sys.argv[1:]``), run the subcommand and return its exit status.  Argument
+    and value errors print ``error: <message>`` (one line) on stderr and return 2.
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if getattr(args, "func", None) is None:
+            parser.print_help(sys.stderr)
+            return 2
+        return int(args.func(args) or 0)
+    except (CLIError, ValueError) as exc:
+        print(f"error: {_one_line(exc)}", file=sys.stderr)
+        return 2

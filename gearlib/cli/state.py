@@ -1,0 +1,60 @@
+"""``python -m gearlib state``: the motion state, impact state and largest Lyapunov exponent at one point.
+
+Every parameter defaults to ``paper_params(--load)`` (Omega = 1 there, the paper's value for the damping
+and backlash sections), so ``state --load light --b 0.1`` needs no other option."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from ..analysis import classify
+from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
+from ..integrate import METHODS, simulate
+from .options import add_param_options, params_from_args
+
+ORDER = 20
+
+
+def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0=0.0, v0=0.0,
+                 steps_per_period=STEPS_PER_PERIOD) -> dict:
+    """state_report(params, method="fast", transient=500, periods=200, x0=0.0, v0=0.0,
+    steps_per_period=256) -> dict
+
+    The classified state of one parameter point: motion label ("P5", "chaos", "quasi-periodic",
+    "diverged"), period, impact state, largest Lyapunov exponent and the dynamic load extremes."""
+    r = simulate(params, transient, periods, method=method, x0=x0, v0=v0, steps_per_period=steps_per_period)
+    m = classify(r)
+    f = lambda v: None if v is None or not np.isfinite(v) else float(v)  # noqa: E731
+    return {"motion": m.label, "period": m.period, "impact": m.impact, "lle": f(m.lle),
+            "Fk_min": f(r.Fk_min), "Fk_max": f(r.Fk_max), "x_min": f(r.x_min), "x_max": f(r.x_max),
+            "status": r.status, "message": r.message}
+
+
+def _run(args) -> int:
+    p = params_from_args(args)
+    rep = state_report(p, args.method, args.transient, args.periods, args.x0, args.v0, args.steps)
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        lle = "nan" if rep["lle"] is None else f"{rep['lle']:.4f}"
+        print(f"{rep['motion']}, {rep['impact']} impact, lle = {lle}, Fk in [{rep['Fk_min']}, {rep['Fk_max']}]")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Register ``state``."""
+    p = subparsers.add_parser("state", help="motion state, impact state and Lyapunov exponent at one point",
+                              description="Simulate one point and classify it (period-n / chaos / "
+                                          "quasi-periodic / diverged, impact state, largest Lyapunov exponent). "
+                                          "Parameters default to paper_params(--load).")
+    add_param_options(p)
+    p.add_argument("--method", choices=METHODS, default="fast", help="integrator (default fast)")
+    p.add_argument("--transient", type=int, default=TRANSIENT, help=f"transient mesh periods (default {TRANSIENT})")
+    p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS})")
+    p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
+                   help=f"RK4 steps per mesh period of the fast method (default {STEPS_PER_PERIOD})")
+    p.add_argument("--x0", type=float, default=0.0, help="initial X (default 0)")
+    p.add_argument("--v0", type=float, default=0.0, help="initial dX/dtau (default 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_run)

@@ -1,0 +1,83 @@
+"""The phase-aligned step grid and the coefficient tables the kernels read.
+
+The step grid (``phase_grid``) splits each mesh period into the smooth segments between the mesh
+breakpoints (engagement, disengagement, pitch point of every pair) and gives each segment a whole number of
+equal steps, so no step straddles a jump of the coefficients: RK4 keeps its fourth order (Hairer, Norsett &
+Wanner, "Solving ODEs I", Sec. II.6 on discontinuities). The phase of a step is its integer index ``j`` in
+the grid, never ``tau % period``. Coefficients come from tables on the grid: per step the value just after
+its start, at its midpoint and just before its end (``coefficient_tables``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: Largest number of points per chunk in the parallel sweep kernel (the vectorised inner loop runs over a
+#: chunk; chunks are spread over the threads). Results do not depend on the chunking.
+CHUNK = 128
+
+
+def chunk_size(P, threads):
+    """Points per chunk: enough chunks for every thread, at most CHUNK, a multiple of 8."""
+    c = -(-P // max(1, 2 * threads))
+    c = -(-c // 8) * 8
+    return int(min(CHUNK, max(8, c)))
+
+
+#: Offset [mesh periods] used to take a coefficient just after / before a breakpoint.
+EDGE_OFFSET = 1e-12
+
+
+def phase_grid(breakpoints, steps_per_period):
+    """phase_grid(breakpoints, steps_per_period) -> grid (S+1,) of mesh phases in [0, 1]
+
+    Each smooth segment between consecutive breakpoints gets a whole number (>= 1) of equal steps; the
+    numbers follow the segment lengths (largest-remainder rounding) and sum to ``steps_per_period``.
+    """
+    S = int(steps_per_period)
+    edges = np.append(np.asarray(breakpoints, dtype=float), 1.0)
+    lengths = np.diff(edges)
+    if S < lengths.size:
+        raise ValueError(f"steps_per_period={steps_per_period!r} is out of range, allowed range "
+                         f"[{lengths.size}, 65536] (at least one step per smooth segment)")
+    ideal = lengths * S
+    n = np.maximum(1, np.floor(ideal).astype(int))
+    while n.sum() < S:
+        n[np.argmax(ideal - n)] += 1
+    while n.sum() > S:
+        k = np.argmax(np.where(n > 1, n - ideal, -np.inf))
+        n[k] -= 1
+    pieces = [edges[k] + (edges[k + 1] - edges[k]) * np.arange(n[k]) / n[k] for k in range(lengths.size)]
+    return np.append(np.concatenate(pieces), 1.0)
+
+
+def coefficient_tables(coeff_fn, grid, offset=EDGE_OFFSET):
+    """coefficient_tables(coeff_fn, grid) -> (K (S,3), D (S,3), C (S,3), Sn (S,3))
+
+    For every step j: the stiffness term K and damping multiplier D just after the step start, at its
+    midpoint and just before its end (``coeff_fn(u) -> (K, D)``, from ``model.coefficients``), and
+    cos / sin(2 pi u) at the exact start, midpoint and end (forcing, eq. 17).
+    """
+    g0, g1 = grid[:-1], grid[1:]
+    gm = 0.5 * (g0 + g1)
+    us = np.stack([g0 + offset, gm, g1 - offset], axis=1)
+    ue = np.stack([g0, gm, g1], axis=1)
+    K, D = coeff_fn(us.ravel())
+    S = g0.size
+    return (np.ascontiguousarray(K.reshape(S, 3)), np.ascontiguousarray(D.reshape(S, 3)),
+            np.cos(2 * np.pi * ue), np.sin(2 * np.pi * ue))
+
+
+def sample_positions(grid, samples_per_period):
+    """For Q uniform samples u = q/Q per mesh period: the step index j_q containing it and theta in [0,1)."""
+    Q = int(samples_per_period)
+    uq = np.arange(Q) / Q
+    j = np.searchsorted(grid, uq, side="right") - 1
+    j = np.clip(j, 0, grid.size - 2)
+    theta = (uq - grid[j]) / (grid[j + 1] - grid[j])
+    return j.astype(np.int64), theta
+
+
+def numba_threads() -> int:
+    """Number of threads the parallel kernels use."""
+    import numba
+    return int(numba.get_num_threads())

@@ -1,0 +1,331 @@
+"""Scalar building blocks of the kernels: one RK4 step of eq. (17) from table coefficients, the backlash
+function, the cubic Hermite interpolant of a step and the location of backlash crossings inside it.
+
+Backlash crossings |X| = b (f has a kink there) are located inside a step from the cubic Hermite
+interpolant of the RK4 step (X and X' at both ends), and the step is split at the crossing; coefficients at
+fractional positions inside the step come from the quadratic through the three table values (exact to
+O(h^3), used only on the few split steps), forcing is evaluated exactly.
+
+No fast-math: the multiply-adds are explicit IEEE fused multiply-adds (``_fma``), so every operation is
+correctly rounded and results are independent of vectorisation, vector width and thread count.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+from numba.core import types as _nbtypes
+from numba.extending import intrinsic
+
+#: A trajectory with |X| or |X'| above this (or not finite) is reported as diverged.
+DIVERGENCE_LIMIT = 1e6
+#: Largest number of located backlash crossings inside one step before the rest of the step is accepted.
+MAX_CROSSINGS_PER_STEP = 8
+#: After a located crossing, a further crossing closer than this fraction of the remaining step is not split
+#: off: the sub-step ends on the kink only to the accuracy of RK4 (about h^5), so the cubic through the rest
+#: of the step may touch |X| = b again within ~1e-6 of its start without a physical re-crossing; a real
+#: bounce that short changes the step by O((1e-4 h)^2 |X'|) at most.
+RECROSSING_GAP = 1e-4
+
+
+# ----------------------------------------------------------------------------- scalar building blocks
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """_fma(a, b, c) -> a * b + c with one rounding (IEEE 754 fusedMultiplyAdd, LLVM ``llvm.fma.f64``).
+
+    Explicit, so the result is the same in the vectorised loop body, its scalar remainder and every other
+    caller (fast-math contraction would leave that choice to the compiler); one instruction on x86-64 with
+    FMA3, a correctly rounded libm call elsewhere."""
+    sig = _nbtypes.float64(_nbtypes.float64, _nbtypes.float64, _nbtypes.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def _f(x, b):
+    """Backlash function f(X) (paper eq. 16), branch-free: X - clip(X, -b, b), which is X - b above b,
+    X + b below -b and exactly 0 inside (the same IEEE results as the three-branch form)."""
+    return x - max(-b, min(x, b))
+
+
+@njit(cache=True, inline="always")
+def _df(x, b):
+    """f'(X): 1 outside the dead zone, 0 inside."""
+    return 1.0 if (x > b or x < -b) else 0.0
+
+
+@njit(cache=True, inline="always")
+def _herm_power(x0, x1, d0, d1):
+    """(c2, c3) of the cubic Hermite in power form, x0 + s (d0 + s (c2 + s c3))."""
+    return 3.0 * (x1 - x0) - 2.0 * d0 - d1, 2.0 * (x0 - x1) + d0 + d1
+
+
+@njit(cache=True, inline="always")
+def _herm(x0, x1, d0, d1, s):
+    """Cubic Hermite on s in [0,1] with values x0, x1 and (scaled) slopes d0, d1."""
+    c2, c3 = _herm_power(x0, x1, d0, d1)
+    return _fma(s, _fma(s, _fma(s, c3, c2), d0), x0)
+
+
+@njit(cache=True, inline="always")
+def _rot(c0, s0, d):
+    """(cos(a + d), sin(a + d)) from (cos a, sin a) = (c0, s0): Taylor series of cos d, sin d for |d| < 0.05
+    (truncation below d^10/10! < 3e-20; d <= 2 pi / 200 at 256 steps per period), math.cos / math.sin
+    otherwise."""
+    if d == 0.0:
+        return c0, s0
+    if abs(d) < 0.05:
+        d2 = d * d
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+    else:
+        cd = math.cos(d)
+        sd = math.sin(d)
+    return c0 * cd - s0 * sd, s0 * cd + c0 * sd
+
+
+@njit(cache=True)
+def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent):
+    """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv).
+    Coefficients inside the step: quadratic through the table values; forcing: exact (rotation of the
+    step-start phase)."""
+    hs = (tb - ta) * h
+    tm = 0.5 * (ta + tb)
+    # the quadratic through the three table values in power form: c0 + t (c1 + t c2)
+    k0 = K[j, 0]
+    k1 = -3.0 * K[j, 0] + 4.0 * K[j, 1] - K[j, 2]
+    k2 = 2.0 * K[j, 0] - 4.0 * K[j, 1] + 2.0 * K[j, 2]
+    q0 = D[j, 0]
+    q1 = -3.0 * D[j, 0] + 4.0 * D[j, 1] - D[j, 2]
+    q2 = 2.0 * D[j, 0] - 4.0 * D[j, 1] + 2.0 * D[j, 2]
+    Km = _fma(tm, _fma(tm, k2, k1), k0)
+    Dm = _fma(tm, _fma(tm, q2, q1), q0)
+    Ka = _fma(ta, _fma(ta, k2, k1), k0)
+    Da = _fma(ta, _fma(ta, q2, q1), q0)
+    Kb = _fma(tb, _fma(tb, k2, k1), k0)
+    Db = _fma(tb, _fma(tb, q2, q1), q0)
+    w = 2.0 * math.pi * du
+    ca, sa = _rot(C[j, 0], Sn[j, 0], w * ta)
+    cm, sm = _rot(C[j, 0], Sn[j, 0], w * tm)
+    if tb == 1.0:  # the step end: exact table values
+        cb, sb = C[j, 2], Sn[j, 2]
+    else:
+        cb, sb = _rot(C[j, 0], Sn[j, 0], w * tb)
+    xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, hs, b, z2, Fm, Ac, As, Ka, Km, Kb, Da, Dm, Db,
+                                          ca, cm, cb, sa, sm, sb)
+    if tangent:
+        e1 = dv
+        g1 = -z2 * Da * dv - Ka * _df(x, b) * dx
+        e2 = dv + 0.5 * hs * g1
+        g2 = -z2 * Dm * (dv + 0.5 * hs * g1) - Km * _df(x2, b) * (dx + 0.5 * hs * e1)
+        e3 = dv + 0.5 * hs * g2
+        g3 = -z2 * Dm * (dv + 0.5 * hs * g2) - Km * _df(x3, b) * (dx + 0.5 * hs * e2)
+        e4 = dv + hs * g3
+        g4 = -z2 * Db * (dv + hs * g3) - Kb * _df(x4, b) * (dx + hs * e3)
+        dxn = dx + hs / 6.0 * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
+        dvn = dv + hs / 6.0 * (g1 + 2.0 * g2 + 2.0 * g3 + g4)
+        return xn, vn, dxn, dvn
+    return xn, vn, dx, dv
+
+
+@njit(cache=True, inline="always")
+def _dherm(x0, x1, d0, d1, s):
+    """d/ds of ``_herm``."""
+    c2, c3 = _herm_power(x0, x1, d0, d1)
+    return _fma(s, _fma(s, 3.0 * c3, 2.0 * c2), d0)
+
+
+@njit(cache=True)
+def _bisect(x0, x1, d0, d1, lo, hi, target):
+    """Root of H(s) = target on [lo, hi] where H is monotone and brackets it: Newton steps safeguarded by
+    bisection (converges in a few iterations to ~1e-15 in s)."""
+    flo = _herm(x0, x1, d0, d1, lo) - target
+    s = lo + (hi - lo) * flo / (flo - (_herm(x0, x1, d0, d1, hi) - target))
+    for _ in range(50):
+        fs = _herm(x0, x1, d0, d1, s) - target
+        if fs == 0.0:
+            return s
+        if (fs < 0.0) == (flo < 0.0):
+            lo = s
+            flo = fs
+        else:
+            hi = s
+        d = _dherm(x0, x1, d0, d1, s)
+        sn = s - fs / d if d != 0.0 else 0.5 * (lo + hi)
+        if not (lo < sn < hi):
+            sn = 0.5 * (lo + hi)
+        if abs(sn - s) < 1e-15 or hi - lo < 1e-15:
+            return sn
+        s = sn
+    return s
+
+
+@njit(cache=True, inline="always")
+def _piece_root(x0, x1, d0, d1, lo, hi, b, smin):
+    """Smallest crossing of +-b on a monotone piece [lo, hi] of the Hermite cubic beyond smin; -1 if none."""
+    if hi <= smin:
+        return -1.0
+    lo = max(lo, smin)
+    ylo = _herm(x0, x1, d0, d1, lo)
+    yhi = _herm(x0, x1, d0, d1, hi)
+    best = -1.0
+    if (ylo - b) * (yhi - b) < 0.0:
+        best = _bisect(x0, x1, d0, d1, lo, hi, b)
+    if (ylo + b) * (yhi + b) < 0.0:
+        s = _bisect(x0, x1, d0, d1, lo, hi, -b)
+        if best < 0.0 or s < best:
+            best = s
+    return best if best > smin else -1.0
+
+
+@njit(cache=True)
+def _first_crossing(x0, x1, d0, d1, b, smin):
+    """(s, e1, e2): the smallest s in (smin, 1] where the Hermite cubic crosses +b or -b (-1 if none), and
+    the cubic's critical points inside (0, 1) in increasing order (-1 where absent)."""
+    # critical points of the cubic: H'(s) = A s^2 + B s + C
+    A = 6.0 * x0 + 3.0 * d0 - 6.0 * x1 + 3.0 * d1
+    B = -6.0 * x0 - 4.0 * d0 + 6.0 * x1 - 2.0 * d1
+    C = d0
+    e1 = -1.0
+    e2 = -1.0
+    if abs(A) > 1e-300:
+        disc = B * B - 4.0 * A * C
+        if disc >= 0.0:
+            r = math.sqrt(disc)
+            s1 = (-B - r) / (2.0 * A)
+            s2 = (-B + r) / (2.0 * A)
+            if s1 > s2:
+                s1, s2 = s2, s1
+            if 0.0 < s1 < 1.0:
+                e1 = s1
+            if 0.0 < s2 < 1.0:
+                if e1 < 0.0:
+                    e1 = s2
+                else:
+                    e2 = s2
+    elif abs(B) > 1e-300:
+        s1 = -C / B
+        if 0.0 < s1 < 1.0:
+            e1 = s1
+    lo = 0.0
+    if e1 >= 0.0:
+        s = _piece_root(x0, x1, d0, d1, lo, e1, b, smin)
+        if s >= 0.0:
+            return s, e1, e2
+        lo = e1
+    if e2 >= 0.0:
+        s = _piece_root(x0, x1, d0, d1, lo, e2, b, smin)
+        if s >= 0.0:
+            return s, e1, e2
+        lo = e2
+    return _piece_root(x0, x1, d0, d1, lo, 1.0, b, smin), e1, e2
+
+
+@njit(cache=True, inline="always")
+def _turns_near_kink(xn, vv, vn, h, bb):
+    """X' changes sign within the step and the step ends within 2 h (|v0| + |v1|) of +-b: the cubic
+    Hermite interpolant cannot move further than that from its end, so it may touch |X| = b."""
+    return vv * vn <= 0.0 and abs(abs(xn) - bb) <= 2.0 * h * (abs(vv) + abs(vn))
+
+
+@njit(cache=True, inline="always")
+def _may_cross(xx, xn, vv, vn, h, bb):
+    """True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
+    (a turning point) within a conservative distance 2 h (|v0| + |v1|) of +-b (the cubic Hermite
+    interpolant cannot move further than that from its end)."""
+    return ((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb)) or _turns_near_kink(xn, vv, vn, h, bb)
+
+
+@njit(cache=True, inline="always")
+def _may_recross(x, xn, v, vn, h, b):
+    """After a located crossing (x on the kink, to RK4 accuracy): True if the rest of the step may cross
+    again. The region entered follows from the direction of motion (not from the side of b on which the
+    rounded x lies): above +b if moving up through +b, below -b if moving down through -b, the dead zone
+    otherwise; then as ``_may_cross`` (different end region, or a turning point near +-b)."""
+    if x > 0.0:
+        new = 1 if v > 0.0 else 0
+    else:
+        new = -1 if v < 0.0 else 0
+    end = 1 if xn > b else (-1 if xn < -b else 0)
+    return end != new or _turns_near_kink(xn, v, vn, h, b)
+
+
+@njit(cache=True, inline="always")
+def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, ext, xpre=0.0, vpre=0.0,
+               have_pre=False):
+    """One full step j of one point with located backlash crossings; ext = [xmin, xmax] updated in place
+    with the interpolated extremes and crossing points inside the step; ext[2] = number of crossings.
+    ``xpre, vpre`` (with have_pre) is the plain RK4 result of the whole step, already computed by the
+    vectorised pass (not used with the tangent)."""
+    ta = 0.0
+    ext[2] = 0.0
+    for it in range(MAX_CROSSINGS_PER_STEP):
+        if it == 0 and have_pre and not tangent:
+            xn, vn, dxn, dvn = xpre, vpre, dx, dv
+        else:
+            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+        span = (1.0 - ta) * h
+        if it > 0 and not _may_recross(x, xn, v, vn, span, b):
+            return xn, vn, dxn, dvn  # the rest of the step stays in one region: nothing more to locate
+        d0 = span * v
+        d1 = span * vn
+        s, e1, e2 = _first_crossing(x, xn, d0, d1, b, 1e-9 if it == 0 else RECROSSING_GAP)
+        if s < 0.0 or s >= 1.0 - 1e-12:
+            if e1 >= 0.0:
+                y = _herm(x, xn, d0, d1, e1)
+                ext[0] = min(ext[0], y)
+                ext[1] = max(ext[1], y)
+            if e2 >= 0.0:
+                y = _herm(x, xn, d0, d1, e2)
+                ext[0] = min(ext[0], y)
+                ext[1] = max(ext[1], y)
+            return xn, vn, dxn, dvn
+        tc = ta + s * (1.0 - ta)
+        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+        ext[0] = min(ext[0], x)
+        ext[1] = max(ext[1], x)
+        ext[2] += 1.0
+        ta = tc
+    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+    return xn, vn, dxn, dvn
+
+
+@njit(cache=True, inline="always")
+def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """Classical RK4 step of eq. (17), X'' = Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X),
+    with the coefficients K, D and cos, sin of the forcing phase at the step's start (0), midpoint (m) and
+    end (1); ac = Fa Omega^2 cos(phi), as_ = Fa Omega^2 sin(phi), zz = 2 zeta. Returns (X, X') at the end,
+    the first stage's acceleration k1 and the stage positions x2, x3, x4 (for the variational equation).
+    Written with explicit fused multiply-adds (``_fma``): fewer roundings and about 1.6x the throughput of
+    separate multiplies and adds."""
+    hh = 0.5 * h
+    g0 = _fma(ac, C0, _fma(-as_, S0, fm))
+    gm = _fma(ac, Cm, _fma(-as_, Sm, fm))
+    g1 = _fma(ac, C1, _fma(-as_, S1, fm))
+    c0 = zz * D0
+    cm = zz * Dm
+    c1 = zz * D1
+    k1 = _fma(-K0, _f(xx, bb), _fma(-c0, vv, g0))
+    x2 = _fma(hh, vv, xx)
+    v2 = _fma(hh, k1, vv)
+    k2 = _fma(-Km, _f(x2, bb), _fma(-cm, v2, gm))
+    x3 = _fma(hh, v2, xx)
+    v3 = _fma(hh, k2, vv)
+    k3 = _fma(-Km, _f(x3, bb), _fma(-cm, v3, gm))
+    x4 = _fma(h, v3, xx)
+    v4 = _fma(h, k3, vv)
+    k4 = _fma(-K1, _f(x4, bb), _fma(-c1, v4, g1))
+    hs = h * (1.0 / 6.0)
+    return (_fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1,
+            x2, x3, x4)
+
+
+@njit(cache=True, inline="always")
+def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """Classical RK4 step of eq. (17) with table coefficients (start, midpoint, end of the step):
+    (X, X', k1), see ``_rk4_stages``."""
+    xn, vn, k1, _x2, _x3, _x4 = _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1,
+                                            C0, Cm, C1, S0, Sm, S1)
+    return xn, vn, k1
