@@ -28,7 +28,7 @@ from .validate import choice, integer, number, numbers
 
 __all__ = ["STEPS_PER_PERIOD", "TRANSIENT", "PERIODS", "LLE_TRANSIENT", "LLE_PERIODS", "START_MODES",
            "POINT_FIELDS", "TABLE_FIELDS", "Points", "step_tables", "point_arrays", "groups", "run_batch",
-           "run", "lyapunov_many", "largest_lyapunov", "check_state"]
+           "run", "lyapunov_many", "largest_lyapunov", "monodromy", "check_state"]
 
 #: RK4 steps per mesh period (split among the smooth segments of the mesh cycle).
 STEPS_PER_PERIOD = 256
@@ -291,3 +291,30 @@ def largest_lyapunov(params: Params, x0: float = 0.0, v0: float = 0.0, transient
     x0, v0 = check_state(x0, v0)
     return float(lyapunov_many([params], [x0], [v0], transient=transient, periods=periods,
                                steps_per_period=S)[0])
+
+
+# ----------------------------------------------------------------------------- monodromy matrix
+def monodromy(points, x0, v0, *, periods: int, steps_per_period: int = STEPS_PER_PERIOD):
+    """monodromy(points, x0, v0, *, periods, steps_per_period=256) -> (final (P, 2), M (P, 2, 2), status (P,))
+
+    The stroboscopic map over ``periods`` mesh periods from (x0[i], v0[i]) and its Jacobian M (the
+    monodromy matrix: the variational equation from the identity, integrated with the trajectory and split
+    at the same backlash crossings; ``kernels.monodromy_points``). The Floquet multipliers of a period-n
+    orbit through (x0, v0) are the eigenvalues of M for periods = n (Parker & Chua, "Practical Numerical
+    Algorithms for Chaotic Systems", 1989, Ch. 5). Diverged points have status 1 and NaN data."""
+    P = len(points)
+    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
+    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    final = np.full((P, 2), np.nan)
+    M = np.full((P, 2, 2), np.nan)
+    status = np.zeros(P, np.int64)
+    for pts, idx in groups(points):
+        grid, K, D, C, Sn = step_tables(_template(pts), steps_per_period)
+        T, z2, Fm, Ac, As, b = point_arrays(pts)
+        fin = np.empty((idx.size, 2))
+        mm = np.empty((idx.size, 2, 2))
+        st = np.empty(idx.size, np.int64)
+        _k.monodromy_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
+                            grid, K, D, C, Sn, int(periods), fin, mm, st)
+        final[idx], M[idx], status[idx] = fin, mm, st
+    return final, M, status

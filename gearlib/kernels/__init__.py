@@ -50,8 +50,8 @@ from .grid import (CHUNK, EDGE_OFFSET, chunk_size, coefficient_tables, numba_thr
                    phase_grid, sample_positions)
 from .steps import DIVERGENCE_LIMIT, MAX_CROSSINGS_PER_STEP, RECROSSING_GAP, step_point  # noqa: E402
 from .sweep import run_points  # noqa: E402
-from .tangent import lyapunov_points  # noqa: E402
+from .tangent import lyapunov_points, monodromy_points  # noqa: E402
 
 __all__ = ["CHUNK", "EDGE_OFFSET", "DIVERGENCE_LIMIT", "MAX_CROSSINGS_PER_STEP", "RECROSSING_GAP", "chunk_size",
            "coefficient_tables", "numba_threads", "phase_grid", "sample_positions", "step_point", "run_points",
-           "lyapunov_points"]
+           "lyapunov_points", "monodromy_points"]

@@ -51,9 +51,24 @@ def _f(x, b):
 
 
 @njit(cache=True, inline="always")
-def _df(x, b):
-    """f'(X): 1 outside the dead zone, 0 inside."""
-    return 1.0 if (x > b or x < -b) else 0.0
+def _region(x, v, b):
+    """Region of f at (X, X') = (x, v): 1 above +b, -1 below -b, 0 in the dead zone; on a boundary, the
+    side the velocity points to."""
+    if x > b or (x == b and v > 0.0):
+        return 1
+    if x < -b or (x == -b and v < 0.0):
+        return -1
+    return 0
+
+
+@njit(cache=True, inline="always")
+def _region_entered(x, v):
+    """Region entered at a located crossing (x on +-b to RK4 accuracy, velocity v): it follows from the
+    direction of motion, not from the side of b on which the rounded x lies: above +b if moving up through
+    +b, below -b if moving down through -b, the dead zone otherwise."""
+    if x > 0.0:
+        return 1 if v > 0.0 else 0
+    return -1 if v < 0.0 else 0
 
 
 @njit(cache=True, inline="always")
@@ -87,10 +102,12 @@ def _rot(c0, s0, d):
 
 
 @njit(cache=True)
-def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent):
-    """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv).
-    Coefficients inside the step: quadratic through the table values; forcing: exact (rotation of the
-    step-start phase)."""
+def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr):
+    """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv),
+    with f'(X) = ``dfr`` (0 or 1) throughout: the sub-step lies in one region of f (the crossings split the
+    steps), so its tangent uses that region's derivative at every stage, never f' of a stage point that a
+    rounding error put on the other side of the kink. Coefficients inside the step: quadratic through the
+    table values; forcing: exact (rotation of the step-start phase)."""
     hs = (tb - ta) * h
     tm = 0.5 * (ta + tb)
     # the quadratic through the three table values in power form: c0 + t (c1 + t c2)
@@ -116,18 +133,30 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
     xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, hs, b, z2, Fm, Ac, As, Ka, Km, Kb, Da, Dm, Db,
                                           ca, cm, cb, sa, sm, sb)
     if tangent:
-        e1 = dv
-        g1 = -z2 * Da * dv - Ka * _df(x, b) * dx
-        e2 = dv + 0.5 * hs * g1
-        g2 = -z2 * Dm * (dv + 0.5 * hs * g1) - Km * _df(x2, b) * (dx + 0.5 * hs * e1)
-        e3 = dv + 0.5 * hs * g2
-        g3 = -z2 * Dm * (dv + 0.5 * hs * g2) - Km * _df(x3, b) * (dx + 0.5 * hs * e2)
-        e4 = dv + hs * g3
-        g4 = -z2 * Db * (dv + hs * g3) - Kb * _df(x4, b) * (dx + hs * e3)
-        dxn = dx + hs / 6.0 * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
-        dvn = dv + hs / 6.0 * (g1 + 2.0 * g2 + 2.0 * g3 + g4)
+        dxn, dvn = _tangent_stages(dx, dv, hs, z2 * Da, z2 * Dm, z2 * Db, Ka * dfr, Km * dfr, Kb * dfr)
         return xn, vn, dxn, dvn
     return xn, vn, dx, dv
+
+
+@njit(cache=True, inline="always")
+def _tangent_stages(dx, dv, h, c0, cm, c1, k0, km, k1):
+    """Classical RK4 step of the variational equation of eq. (17) in one region of f,
+    d(dX)' = dV, d(dV)' = -c dV - k dX, with c = 2 zeta D and k = K f' at the step's start (0), midpoint
+    (m) and end (1): the same stages as ``_rk4_stages``, on a linear system."""
+    hh = 0.5 * h
+    e1 = dv
+    q1 = -c0 * dv - k0 * dx
+    y2 = dx + hh * e1
+    e2 = dv + hh * q1
+    q2 = -cm * e2 - km * y2
+    y3 = dx + hh * e2
+    e3 = dv + hh * q2
+    q3 = -cm * e3 - km * y3
+    y4 = dx + h * e3
+    e4 = dv + h * q3
+    q4 = -c1 * e4 - k1 * y4
+    hs = h * (1.0 / 6.0)
+    return dx + hs * (e1 + 2.0 * (e2 + e3) + e4), dv + hs * (q1 + 2.0 * (q2 + q3) + q4)
 
 
 @njit(cache=True, inline="always")
@@ -243,13 +272,10 @@ def _may_recross(x, xn, v, vn, h, b):
     """After a located crossing (x on the kink, to RK4 accuracy): True if the rest of the step may cross
     again. The region entered follows from the direction of motion (not from the side of b on which the
     rounded x lies): above +b if moving up through +b, below -b if moving down through -b, the dead zone
-    otherwise; then as ``_may_cross`` (different end region, or a turning point near +-b)."""
-    if x > 0.0:
-        new = 1 if v > 0.0 else 0
-    else:
-        new = -1 if v < 0.0 else 0
+    otherwise (``_region_entered``); then as ``_may_cross`` (different end region, or a turning point near
+    +-b)."""
     end = 1 if xn > b else (-1 if xn < -b else 0)
-    return end != new or _turns_near_kink(xn, v, vn, h, b)
+    return end != _region_entered(x, v) or _turns_near_kink(xn, v, vn, h, b)
 
 
 @njit(cache=True, inline="always")
@@ -258,14 +284,19 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
     """One full step j of one point with located backlash crossings; ext = [xmin, xmax] updated in place
     with the interpolated extremes and crossing points inside the step; ext[2] = number of crossings.
     ``xpre, vpre`` (with have_pre) is the plain RK4 result of the whole step, already computed by the
-    vectorised pass (not used with the tangent)."""
+    vectorised pass (not used with the tangent). The tangent (dx, dv) of every sub-step uses f' of the
+    region that sub-step lies in: the start's region, then after each crossing the region entered
+    (``_region_entered``). f is continuous across |X| = b, so the tangent itself does not jump there (the
+    saltation matrix is the identity; docs/model.md)."""
     ta = 0.0
     ext[2] = 0.0
+    dfr = 0.0 if _region(x, v, b) == 0 else 1.0
     for it in range(MAX_CROSSINGS_PER_STEP):
         if it == 0 and have_pre and not tangent:
             xn, vn, dxn, dvn = xpre, vpre, dx, dv
         else:
-            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent,
+                                        dfr)
         span = (1.0 - ta) * h
         if it > 0 and not _may_recross(x, xn, v, vn, span, b):
             return xn, vn, dxn, dvn  # the rest of the step stays in one region: nothing more to locate
@@ -283,12 +314,24 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
                 ext[1] = max(ext[1], y)
             return xn, vn, dxn, dvn
         tc = ta + s * (1.0 - ta)
-        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr)
         ext[0] = min(ext[0], x)
         ext[1] = max(ext[1], x)
         ext[2] += 1.0
         ta = tc
-    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent)
+        dfr_new = 0.0 if _region_entered(x, v) == 0 else 1.0
+        if tangent and v != 0.0:
+            # The crossing time comes from the Hermite cubic of a trial step across the kink, good to O(h^3)
+            # only (the third derivative of X jumps there), so the sub-step ends at x = +-b + O(h^3), not on
+            # the kink. The state does not mind (f is continuous), but the tangent switches f' here: move its
+            # switch to the state's own crossing, delta = (+-b - x)/v later (a first-order correction over
+            # |delta| = O(h^3), error O(h^6)), so the tangent keeps fourth order (docs/model.md).
+            delta = ((b if x > 0.0 else -b) - x) / v
+            kc = _fma(tc, _fma(tc, 2.0 * K[j, 0] - 4.0 * K[j, 1] + 2.0 * K[j, 2],
+                               -3.0 * K[j, 0] + 4.0 * K[j, 1] - K[j, 2]), K[j, 0])
+            dv -= kc * (dfr - dfr_new) * dx * delta
+        dfr = dfr_new
+    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr)
     return xn, vn, dxn, dvn
 
 

@@ -1,6 +1,13 @@
-"""Tangent (variational) dynamics of eq. (17) for Lyapunov exponents (``lyapunov_points``).
+"""Tangent (variational) dynamics of eq. (17): Lyapunov exponents (``lyapunov_points``) and the monodromy
+matrix of the stroboscopic map (``monodromy_points``).
 
-d(dX)' = dV, d(dV)' = -2 zeta D dV - K f'(X) dX, integrated with the trajectory by the same RK4 steps.
+In each region of the backlash function f the variational equation is linear,
+d(dX)' = dV, d(dV)' = -2 zeta D dV - K f' dX with f' = 1 outside +-b and 0 inside; it is integrated with the
+trajectory by the same RK4 steps, split at the same located crossings, each (sub-)step with f' of its own
+region (``steps._sub_rk4``). f is continuous at |X| = b and the coefficient jumps happen at fixed mesh
+phases, so no saltation matrix is needed at either kind of switching (the saltation matrix
+I + (f+ - f-) n^T / (n^T f-) is the identity when f+ = f-: Leine & Nijmeijer, "Dynamics and Bifurcations of
+Non-Smooth Mechanical Systems", 2004, Sec. 7.1; docs/model.md).
 """
 from __future__ import annotations
 
@@ -9,40 +16,36 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .steps import DIVERGENCE_LIMIT, _df, _may_cross, _rk4_stages, step_point
+from .steps import DIVERGENCE_LIMIT, _may_cross, _region, _rk4_stages, _tangent_stages, step_point
 
 
 @njit(cache=True, inline="always")
 def _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb):
     """Whole-step RK4 of eq. (17) (``_rk4_stages``, the same arithmetic as the sweep kernel) and of its
-    variational equation with the table coefficients."""
-    hh = 0.5 * h
+    variational equation with the table coefficients and f' of the region of the step start (a step that
+    may leave that region is redone by ``step_point``)."""
     K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
     xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, h, bb, zz, fm, ac, as_, K0, Km, K1, D[j, 0], D[j, 1], D[j, 2],
                                           C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
-    c0 = zz * D[j, 0]; cm = zz * D[j, 1]; c1 = zz * D[j, 2]
-    e1 = dv
-    q1 = -c0 * dv - K0 * _df(x, bb) * dx
-    y2 = dx + hh * e1
-    e2 = dv + hh * q1
-    q2 = -cm * e2 - Km * _df(x2, bb) * y2
-    y3 = dx + hh * e2
-    e3 = dv + hh * q2
-    q3 = -cm * e3 - Km * _df(x3, bb) * y3
-    y4 = dx + h * e3
-    e4 = dv + h * q3
-    q4 = -c1 * e4 - K1 * _df(x4, bb) * y4
-    hs = h * (1.0 / 6.0)
-    return (xn, vn, dx + hs * (e1 + 2.0 * (e2 + e3) + e4), dv + hs * (q1 + 2.0 * (q2 + q3) + q4))
+    dfr = 0.0 if _region(x, v, bb) == 0 else 1.0
+    dxn, dvn = _tangent_stages(dx, dv, h, zz * D[j, 0], zz * D[j, 1], zz * D[j, 2], K0 * dfr, Km * dfr, K1 * dfr)
+    return xn, vn, dxn, dvn
 
 
-# ----------------------------------------------------------------------------- Lyapunov exponent
+@njit(cache=True, inline="always")
+def _tangent_step(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, ext):
+    """One step j of the trajectory and of one tangent vector (split at crossings where it may cross)."""
+    xn, vn, dxn, dvn = _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb)
+    if _may_cross(x, xn, v, vn, h, bb):  # rare: locate the crossing and split the step
+        xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, True, ext)
+    return xn, vn, dxn, dvn
+
+
 @njit(cache=True, parallel=True)
 def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec, out_lle, out_status):
-    """Largest Lyapunov exponent (per unit tau) of each point by Benettin's method: the tangent vector of
-    the variational equation d(dX)' = dV, d(dV)' = -2 zeta D dV - K f'(X) dX (f' = 1 outside +-b, 0 inside;
-    the coefficient jumps at fixed phases need no saltation matrix, f being continuous) is integrated with
-    the trajectory and renormalised once per mesh period; lle = sum(log norms)/(n_rec T)."""
+    """Largest Lyapunov exponent (per unit tau) of each point by Benettin's method (Benettin et al. 1980):
+    the tangent vector is integrated with the trajectory and renormalised once per mesh period;
+    lle = sum(log norms over the n_rec recorded periods) / (n_rec T)."""
     P = X0.size
     S = grid.size - 1
     for p in prange(P):
@@ -56,13 +59,8 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_
         for per in range(n_trans + n_rec):
             for j in range(S):
                 du = grid[j + 1] - grid[j]
-                h = du * T[p]
-                xn, vn, dxn, dvn = _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, z2[p], Fm[p], Ac[p],
-                                                      As[p], b[p])
-                if _may_cross(x, xn, v, vn, h, b[p]):  # rare: locate the crossing and split the step
-                    xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
-                                                  Ac[p], As[p], b[p], True, ext)
-                x, v, dx, dv = xn, vn, dxn, dvn
+                x, v, dx, dv = _tangent_step(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
+                                             Ac[p], As[p], b[p], ext)
             nrm = math.sqrt(dx * dx + dv * dv)
             if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT) or not (nrm > 0.0 and nrm < 1e300):
                 status = 1
@@ -73,3 +71,43 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_
             dv /= nrm
         out_status[p] = status
         out_lle[p] = acc / (n_rec * T[p]) if status == 0 else np.nan
+
+
+@njit(cache=True, parallel=True)
+def monodromy_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_periods, out_final, out_M, out_status):
+    """For each point: the state after ``n_periods`` mesh periods from (X0, V0) (out_final (P, 2)) and the
+    Jacobian of that map, the monodromy matrix out_M (P, 2, 2) = d(X, X')(n_periods) / d(X, X')(0), from
+    the variational equation started from the identity (its two columns integrated with the trajectory,
+    each step split at the same crossings). Floquet multipliers of a period-n orbit are the eigenvalues of
+    the matrix for n_periods = n. out_status: 0 ok, 1 diverged."""
+    P = X0.size
+    S = grid.size - 1
+    for p in prange(P):
+        x = X0[p]
+        v = V0[p]
+        a11 = 1.0
+        a21 = 0.0
+        a12 = 0.0
+        a22 = 1.0
+        ext = np.empty(3)
+        status = 0
+        for per in range(n_periods):
+            for j in range(S):
+                du = grid[j + 1] - grid[j]
+                h = du * T[p]
+                xn, vn, a11, a21 = _tangent_step(x, v, a11, a21, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
+                                                 Ac[p], As[p], b[p], ext)
+                xn, vn, a12, a22 = _tangent_step(x, v, a12, a22, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
+                                                 Ac[p], As[p], b[p], ext)
+                x = xn
+                v = vn
+            if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT):
+                status = 1
+                break
+        out_status[p] = status
+        out_final[p, 0] = x if status == 0 else np.nan
+        out_final[p, 1] = v if status == 0 else np.nan
+        out_M[p, 0, 0] = a11 if status == 0 else np.nan
+        out_M[p, 1, 0] = a21 if status == 0 else np.nan
+        out_M[p, 0, 1] = a12 if status == 0 else np.nan
+        out_M[p, 1, 1] = a22 if status == 0 else np.nan
