@@ -1,8 +1,9 @@
-"""Interactive exploration of the gear pair in JupyterLab (ipywidgets): live sliders over the response and
-the bifurcation diagram.
+"""Interactive exploration of the gear pair in JupyterLab: sliders over the response and a clickable
+bifurcation diagram, drawn on live matplotlib canvases (ipympl).
 
 Usage (``make lab`` opens ``notebooks/00_explore.ipynb``, which does exactly this)::
 
+    %matplotlib widget
     from gearlib.explore import Explorer
     explorer = Explorer(load="light")      # builds the widgets and computes the first state
     explorer                               # last expression of a cell: shows the app
@@ -10,62 +11,72 @@ Usage (``make lab`` opens ``notebooks/00_explore.ipynb``, which does exactly thi
 Controls: sliders for Omega, zeta, b, mu, Fm, Fa, phi and the initial state (x0, v0); drop-downs for the
 load case (sets Fm, Fa to ``model.PAPER_LOADS``), the stiffness model (``stiffness.STIFFNESS_MODELS``) and
 the damping reading (``model.DAMPING_MODELS``).  Every change recomputes the response with the fast kernel
-(``simulate(..., method="fast")``), classifies it (``analysis.classify`` with a largest Lyapunov exponent)
-and redraws the four-panel figure (``plots.response_panels``: waveform, spectrum, phase diagram with the
+(``simulate(..., method="fast")``), classifies it (``analysis.classify`` with a largest Lyapunov exponent),
+refills the four-panel figure (``plots.response_panels``: waveform, spectrum, phase diagram with the
 Poincare points, dynamic load) and the state line (motion label, impact state, LLE).  Sliders update when
 released (``continuous_update=False``); keyboard arrows on a focused slider and typing into its readout
 work too.
 
-The bifurcation panel sweeps a chosen parameter over a chosen range (``sweeps.sweep``, press "compute");
-the "pick" slider under the diagram sets that parameter to a value of the diagram, draws a marker line
-there and shows that point's response.  (Clicking on the diagram itself would need ipympl or ipyevents,
-which are not in the environment; the pick slider does the same.)
+The bifurcation panel sweeps a chosen parameter over a chosen range (``sweeps.sweep``, press "compute";
+``plots.bifurcation`` coloured by impact state).  A click on the diagram sets that parameter to the
+clicked value (rounded to its slider step, clipped to the diagram's range) and shows that point's
+response; a marker line shows the value.  The marker follows the parameter's own slider, which is the
+keyboard way to pick (``Explorer.pick(value)`` is the programmatic one).  While the canvas toolbar's zoom
+or pan mode is on, clicks zoom / pan instead of picking.
 
 "Reproduce this" shows the exact Python calls (``gearlib.paper_params(load).replace(...)``, ``simulate``,
 ``largest_lyapunov``, ``classify``) that give the displayed state, and the matching
 ``python -m gearlib state ... --json`` command line (same simulation; its LLE uses ``classify``'s longer
 defaults).
 
-Resolution of the live view (module constants, all overridable in ``Explorer(...)``): the live view uses
-fewer periods than the paper-figure defaults so that one update (simulate + LLE + classify + figure) stays
-within ~150 ms of compute: ``LIVE_TRANSIENT`` = 300 (default 500) discarded mesh periods,
-``LIVE_PERIODS`` = 100 (default 200) recorded, and the LLE averaged over ``LIVE_LLE_PERIODS`` = 300
-periods from the end state (``classify``'s default: 200 + 600). The figure is built once and then only
-refilled and partly redrawn (``_ResponseView``), with 4 ticks per axis.
-``Explorer.update_timing(n)`` and ``measure_update_ms(n)`` measure it (``make bench``: ``explore_update_ms``).
+Figures: both are built once (the response figure by ``plots.response_panels`` from a blank response,
+the bifurcation figure by ``plots.new_figure``) and afterwards only refilled: an update replaces the line
+data and the limits with what ``response_panels`` would draw for the new response and calls
+``canvas.draw_idle()``.  The response figure has a fixed layout (``LAYOUT_IN``) and ``TICKS`` tick
+intervals per axis, which halves the cost of a draw compared with the constrained layout.
+Where the figures live (``Explorer(live=...)``): with ``live=None`` (default) they are put on ipympl's
+widget canvas (``ipympl.backend_nbagg.Canvas``, a widget inside the app) when matplotlib's backend is
+ipympl's (``%matplotlib widget``); there ``draw_idle`` asks the browser, which asks the kernel back for the
+frame (rendered by Agg, sent as a PNG diff).  Otherwise (scripts, tests, bench) they stay on their Agg
+canvas, where ``draw_idle`` renders at once, and the app shows a note in their place.
+``live=True`` / ``False`` forces either.
+
+Resolution of the live view (module constants, all overridable in ``Explorer(...)``): fewer periods than
+the paper-figure defaults, so that one update (simulate + LLE + classify + figure) stays within ~150 ms
+of compute: ``LIVE_TRANSIENT`` = 300 (default 500) discarded mesh periods, ``LIVE_PERIODS`` = 100
+(default 200) recorded, and the LLE averaged over ``LIVE_LLE_PERIODS`` = 300 periods from the end state
+(``classify``'s default: 200 + 600).  ``Explorer.update_timing(n)`` and ``measure_update_ms(n)`` measure
+it (``make bench``: ``explore_update_ms``; on the Agg canvas, so the render is included).
 
 Programmatic use (tests, scripts): ``explorer.sliders["Omega"].value = 1.2`` recomputes like a slider move;
 ``explorer.update()`` recomputes and returns the ``Motion``; ``explorer.response``, ``explorer.motion``,
-``explorer.figure`` (the matplotlib Figure), ``explorer.image.value`` (its PNG bytes),
-``explorer.reproduce()`` and ``explorer.compute_bifurcation(param, lo, hi, points)``.
-
-Also: ``python -m gearlib.explore [PATH]`` writes the notebook (default ``notebooks/00_explore.ipynb``,
-without outputs) from ``notebook()``.
+``explorer.figure`` / ``explorer.canvas`` (the response Figure and its canvas), ``explorer.bif_figure`` /
+``explorer.bif_canvas``, ``explorer.reproduce()``, ``explorer.compute_bifurcation(param, lo, hi, points)``
+and ``explorer.pick(value)``.
 """
 from __future__ import annotations
 
 import html
-import io
 import math
-import sys
 import time
+import types
 
-import numpy as np
 import ipywidgets as widgets
+import matplotlib
+import numpy as np
 from matplotlib.ticker import MaxNLocator
+from matplotlib.transforms import ScaledTranslation
 
+from . import plots
 from .analysis import classify, spectrum
 from .integrate import largest_lyapunov, simulate
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
-from . import plots as _plots
-from .plots import bifurcation as _bifurcation_figure
-from .plots import response_panels
+from .plots import _n_distinct, _tail
 from .stiffness import STIFFNESS_MODELS
 from .sweeps import SWEEPABLE, sweep
 
-__all__ = ["Explorer", "measure_update_ms", "notebook", "write_notebook", "SLIDERS", "BIFURCATION_RANGES",
-           "LIVE_TRANSIENT", "LIVE_PERIODS", "LIVE_SAMPLES_PER_PERIOD", "LIVE_LLE_TRANSIENT",
-           "LIVE_LLE_PERIODS"]
+__all__ = ["Explorer", "measure_update_ms", "SLIDERS", "BIFURCATION_RANGES", "LIVE_TRANSIENT",
+           "LIVE_PERIODS", "LIVE_SAMPLES_PER_PERIOD", "LIVE_LLE_TRANSIENT", "LIVE_LLE_PERIODS"]
 
 #: Live-view resolution (see the module docstring): mesh periods discarded / recorded, samples per period.
 LIVE_TRANSIENT = 300
@@ -78,18 +89,23 @@ LIVE_LLE_PERIODS = 300
 BIFURCATION_POINTS = 201
 BIFURCATION_TRANSIENT = 300
 BIFURCATION_RECORD = 60
-#: Response figure size [in] and resolution [dpi] of the PNG shown in the app.
+#: Figure sizes [in] and resolution [dpi] (576 x 384 and 736 x 240 pixels).
 FIGSIZE = (7.2, 4.8)
 BIF_FIGSIZE = (9.2, 3.0)
 DPI = 80
-#: Waveform / load window of the response figure [mesh periods] (as plots.response_panels).
+#: Waveform / load window [mesh periods] and spectrum range [multiples of Omega]: response_panels' defaults.
 WAVE_PERIODS = 30
 FMAX = 3.0
-#: Fixed layout of the live figure [in]: margins, gaps between the panels, axis-label offsets.
+#: Fixed layout of the response figure [in]: margins, gaps between the panels, axis-label offsets.
 LAYOUT_IN = {"left": 0.62, "right": 0.15, "bottom": 0.42, "top": 0.22, "wgap": 0.78, "hgap": 0.62,
              "ylabel": 0.50, "xlabel": 0.22}
-#: Tick intervals per axis of the live figure (matplotlib.ticker.MaxNLocator nbins).
+#: Tick intervals per axis of the response figure (matplotlib.ticker.MaxNLocator nbins).
 TICKS = 4
+#: Colour of the bifurcation diagram's marker line; size of its dots [pt] (plots.bifurcation's markersize).
+MARKER_COLOR = "#2ca02c"
+BIF_MARKERSIZE = 1.0
+#: matplotlib backend names of ipympl (``%matplotlib widget``).
+IPYMPL_BACKENDS = ("widget", "ipympl", "module://ipympl.backend_nbagg")
 
 #: Slider name -> (min, max, step, description). Values are rounded to the step's decimals.
 SLIDERS = {
@@ -120,294 +136,105 @@ def _rounded(name, value):
     return 0.0 if v == 0 else v  # no -0.0
 
 
+def _snapped(name, value):
+    """``value`` on the slider's step grid (min + k * step), rounded like ``_rounded``."""
+    lo, _hi, step, _ = SLIDERS[name]
+    return _rounded(name, lo + round((float(value) - lo) / step) * step)
+
+
 def _fmt(v):
     return repr(float(v))
 
 
-def _limits(*arrays, pad=0.05, include=None):
-    """(lo, hi) of the finite values with a relative margin (matplotlib's default 5 %)."""
-    vals = [np.asarray(a, dtype=float).ravel() for a in arrays]
-    vals = np.concatenate(vals) if vals else np.empty(0)
-    if include is not None:
-        vals = np.append(vals, include)
-    vals = vals[np.isfinite(vals)]
-    if vals.size == 0:
-        return -1.0, 1.0
-    lo, hi = float(vals.min()), float(vals.max())
-    span = hi - lo
-    if span <= 0:
-        span = max(abs(lo), 1.0) * 0.1
-        return lo - span, hi + span
-    return lo - pad * span, hi + pad * span
+def _ipympl_active() -> bool:
+    """True when matplotlib's backend is ipympl's (``%matplotlib widget``); never selects a backend."""
+    return matplotlib.get_backend(auto_select=False) in IPYMPL_BACKENDS
 
 
-def _n_distinct(points, rtol=1e-4):
-    scale = np.ptp(points, axis=0)
-    scale = np.where(scale > 0, scale, 1.0)
-    return len(np.unique(np.round(points / (scale * rtol)), axis=0))
+def _widget_canvas(fig, css_class, footer):
+    """Put ``fig`` on ipympl's widget canvas (with its manager and toolbar; not registered with pyplot)
+    and return the canvas: no header, not resizable (the layouts are in inches), the footer (mouse
+    coordinates) only if ``footer``."""
+    from ipympl.backend_nbagg import Canvas, FigureManager
+
+    # HiDPI screens scale the figure's dpi from the first canvas' dpi; the figure got an Agg canvas at
+    # the house style's dpi before it was set to DPI
+    fig._original_dpi = fig.dpi
+    canvas = Canvas(fig)
+    FigureManager(canvas, 0)  # the web protocol needs a manager; the number is only a window title
+    canvas.header_visible = False
+    canvas.footer_visible = footer
+    canvas.resizable = False
+    canvas.add_class(css_class)
+    return canvas
 
 
-def _png(fig) -> bytes:
-    """Draw a matplotlib Figure (Agg canvas) and return it as PNG bytes."""
-    fig.canvas.draw()
-    return _encode_png(fig)
+def _blank_response(params):
+    """A response-shaped stand-in (two mesh periods of zeros) for building the figure once."""
+    tau = np.linspace(0.0, 4 * np.pi / params.Omega, 16)
+    zero = np.zeros_like(tau)
+    return types.SimpleNamespace(tau=tau, X=zero, V=zero, Fk=zero, poincare=np.zeros((2, 2)),
+                                 params=params, success=True)
 
 
-def _encode_png(fig) -> bytes:
-    """The Agg canvas' current pixels as PNG bytes (RGB, fast zlib level)."""
-    from PIL import Image
-
-    rgb = np.ascontiguousarray(np.asarray(fig.canvas.buffer_rgba())[..., :3])
-    buf = io.BytesIO()
-    Image.fromarray(rgb).save(buf, format="PNG", compress_level=1)
-    return buf.getvalue()
-
-
-class _TextCache:
-    """Cache of rendered text lines for one Agg renderer, installed as its ``draw_text``.
-
-    Since matplotlib 3.11 every text draw lays the string out and renders it glyph by glyph, about 1 ms
-    per tick label here, which made the tick labels most of an update. A line of text (no mathtext, not
-    rotated) is rendered once per string, font, colour and pixel position (SUBPIXEL) with the renderer's own
-    ``draw_text`` onto a small transparent ``RendererAgg``, and afterwards composited with ``draw_image``
-    (identical up to the rounding of its position to 1/SUBPIXEL pixel). Anything else goes to the
-    original ``draw_text``."""
-
-    PAD = 3
-    SUBPIXEL = 1
-    MAX_ENTRIES = 4000
-
-    def __init__(self, renderer):
-        self.renderer = renderer
-        self.original = renderer.draw_text
-        self.cache = {}
-
-    def __call__(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
-        if ismath or angle != 0 or not s:
-            return self.original(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
-        Q = self.SUBPIXEL
-        ix, fx = divmod(round(x * Q), Q)  # y counts down from the top here
-        iy, fy = divmod(round(y * Q), Q)
-        key = (s, hash(prop), tuple(gc.get_rgb()), gc.get_alpha(), gc.get_antialiased(), fx, fy)
-        hit = self.cache.get(key)
-        if hit is None:
-            if len(self.cache) >= self.MAX_ENTRIES:
-                self.cache.clear()
-            hit = self.cache[key] = self._render(gc, s, prop, fx / self.SUBPIXEL, fy / self.SUBPIXEL, mtext)
-        patch, x0, y0 = hit
-        # the patch's top-left corner goes to (ix - x0, iy - y0); draw_image takes left, bottom (y up)
-        self.renderer.draw_image(gc, ix - x0, self.renderer.height - (iy - y0) - patch.shape[0], patch)
-
-    def _render(self, gc, s, prop, fx, fy, mtext):
-        from matplotlib.backends.backend_agg import RendererAgg
-
-        w, h, d = self.renderer.get_text_width_height_descent(s, prop, False)
-        P = self.PAD
-        scratch = RendererAgg(int(math.ceil(w)) + 2 * P + 2, int(math.ceil(h)) + 2 * P + 2, self.renderer.dpi)
-        scratch.clear()
-        x0, y0 = P, P + int(math.ceil(h - d))  # baseline start inside the patch
-        RendererAgg.draw_text(scratch, gc, x0 + fx, y0 + fy, s, prop, 0, ismath=False, mtext=mtext)
-        patch = np.ascontiguousarray(np.asarray(scratch.buffer_rgba())[::-1])  # draw_image: bottom row first
-        return patch, x0, y0
-
-
-class _ResponseView:
-    """The four-panel figure of ``plots.response_panels``, built once and then refilled in place.
-
-    Building the figure and its constrained layout, and drawing its text, cost more than the whole
-    simulation, so: the figure is built once by ``response_panels`` (title-less), given a fixed layout
-    (``LAYOUT_IN``, axis labels and panel titles at fixed places) and fewer ticks (``TICKS``); each update
-    replaces only the line data and the limits, with the same quantities ``response_panels`` draws
-    (waveform and load over the last ``WAVE_PERIODS`` periods, spectrum up to ``FMAX``, phase diagram with
-    the Poincare points); and the static parts (background, frames, panel titles, axis labels) are drawn
-    once into a cached background, over which an update draws only the lines and the ticks (blitting),
-    whose labels come from a cache of rendered text (``_TextCache``).
-    ``fig`` stays a complete Figure (``fig.savefig`` draws everything). A response that does not fit the
-    template (diverged, too short, no Poincare points) is drawn by ``response_panels`` from scratch, with
-    the title and the solver message.
-    """
-
-    def __init__(self, figsize=FIGSIZE, dpi=DPI):
-        self.figsize = figsize
-        self.dpi = dpi
-        self.fig = None
-        self.template = False
-        self._bg = None
-
-    @staticmethod
-    def _fits(r):
-        if not r.success or r.tau.size < 8 or not np.all(np.isfinite(r.X)):
-            return False
-        pc = np.asarray(r.poincare, dtype=float).reshape(-1, 2)
-        return bool(np.all(np.isfinite(pc), axis=1).any())
-
-    def render(self, r, title) -> bytes:
-        """Draw response ``r``; returns the PNG bytes."""
-        if not (self.fig is not None and self.template and self._fits(r)):
-            self._build(r, title)
-            if not self.template:
-                return _png(self.fig)
-        self._fill(r)
-        return self._blit_png()
-
-    # ---------------------------------------------------------------------------------- building
-    def _build(self, r, title):
-        self._bg = None
-        self.template = False
-        if not self._fits(r):
-            self.fig = response_panels(r, title=title, figsize=self.figsize)
-            self.fig.set_dpi(self.dpi)
-            return
-        fig = response_panels(r, figsize=self.figsize)
-        fig.set_dpi(self.dpi)
-        self.fig = fig
-        ax_w, ax_s, ax_p, ax_f = fig.axes[:4]
-        if len(ax_p.lines) < 2 or not ax_w.lines or not ax_s.lines or len(ax_f.lines) < 2:
-            return  # pragma: no cover - response_panels changed its structure: plain figure
-        self.axes = (ax_w, ax_s, ax_p, ax_f)
-        self.lines = (ax_w.lines[0], ax_s.lines[0], ax_p.lines[0], ax_p.lines[1], ax_f.lines[-1])
-        for ax in self.axes:  # fewer tick labels: text is most of the drawing time
-            ax.xaxis.set_major_locator(MaxNLocator(TICKS))
-            ax.yaxis.set_major_locator(MaxNLocator(TICKS))
-        self._fixed_layout(fig)
-        self.template = True
-
-    def _fixed_layout(self, fig):
-        """Fixed margins and fixed axis-label / title positions instead of the constrained layout, which
-        (like matplotlib's placing of axis labels next to the measured tick labels) would otherwise be
-        recomputed at every draw. Room is left for tick labels of up to ~6 characters."""
-        from matplotlib.transforms import ScaledTranslation
-
-        W, H = fig.get_size_inches()
-        m = LAYOUT_IN
-        left, right = m["left"] / W, 1 - m["right"] / W
-        bottom, top = m["bottom"] / H, 1 - m["top"] / H
-        aw = (W * (right - left) - m["wgap"]) / 2
-        ah = (H * (top - bottom) - m["hgap"]) / 2
-        fig.set_layout_engine("none")
-        for k, ax in enumerate(self.axes):  # 2 x 2, row-major like response_panels
-            row, col = divmod(k, 2)
-            ax.set_position([left + col * (aw + m["wgap"]) / W, bottom + (1 - row) * (ah + m["hgap"]) / H,
-                             aw / W, ah / H])
-        with _plots.style():
-            for ax in self.axes:
-                ax.yaxis.set_label_coords(0, 0.5, transform=ax.transAxes + ScaledTranslation(
-                    -m["ylabel"], 0, fig.dpi_scale_trans))
-                ax.xaxis.set_label_coords(0.5, 0, transform=ax.transAxes + ScaledTranslation(
-                    0, -m["xlabel"], fig.dpi_scale_trans))
-                ax.set_title(ax.get_title(loc="left"), loc="left", y=1.0, pad=_plots.STYLE["axes.titlepad"])
-
-    def _static_texts(self):
-        out = []
-        for ax in self.axes:
-            out += [c for c in ax.get_children() if type(c).__name__ == "Text" and c.get_text()
-                    and c not in (ax.xaxis.label, ax.yaxis.label)]
-            out += [ax.xaxis.label, ax.yaxis.label]
-        return out
-
-    def _dynamic(self, ax):
-        return sorted(ax.lines, key=lambda a: a.get_zorder()) + [ax.xaxis, ax.yaxis]
-
-    def _capture_background(self):
-        """Draw everything but the lines and the axes' ticks once; keep the pixels."""
-        fig = self.fig
-        hidden = [a for ax in self.axes for a in self._dynamic(ax) if a.get_visible()]
-        for a in hidden:
-            a.set_visible(False)
-        try:
-            fig.canvas.draw()
-            for ax in self.axes:  # the axis labels are drawn by the (hidden) Axis: draw them here
-                ax.draw_artist(ax.xaxis.label)
-                ax.draw_artist(ax.yaxis.label)
-        finally:
-            for a in hidden:
-                a.set_visible(True)
-        self._bg = fig.canvas.copy_from_bbox(fig.bbox)
-
-    # ---------------------------------------------------------------------------------- drawing
-    def _blit_png(self) -> bytes:
-        if self._bg is None:
-            self._capture_background()
-        fig = self.fig
-        renderer = fig.canvas.get_renderer()  # (a new one after e.g. savefig at another dpi)
-        if not isinstance(getattr(renderer, "draw_text", None), _TextCache):
-            renderer.draw_text = _TextCache(renderer)
-        static = [t for t in self._static_texts() if t.get_visible()]
-        for t in static:
-            t.set_visible(False)
-        try:
-            fig.canvas.restore_region(self._bg)
-            for ax in self.axes:
-                for a in self._dynamic(ax):
-                    ax.draw_artist(a)
-                for sp in ax.spines.values():
-                    ax.draw_artist(sp)
-        finally:
-            for t in static:
-                t.set_visible(True)
-        return _encode_png(fig)
-
-    def _fill(self, r):
-        ax_w, ax_s, ax_p, ax_f = self.axes
-        l_w, l_s, l_p, l_pc, l_f = self.lines
-        tau, X, V, Fk = r.tau, r.X, r.V, r.Fk
-        Omega = r.params.Omega
-        period = 2 * np.pi / Omega
-        n_rec = (tau[-1] - tau[0]) / period
-        nw = min(WAVE_PERIODS, max(1, int(round(n_rec))))
-        start = tau[-1] - nw * period
-        wave = tau >= start - 1e-9 * max(1.0, abs(start))
-        tw = tau[wave]
-        # (a) waveform
-        l_w.set_data(tw, X[wave])
-        ax_w.set_xlim(tw[0], tw[-1])
-        ax_w.set_ylim(*_limits(X[wave]))
-        # (b) spectrum
-        freq, amp = spectrum(tau, X, Omega)
-        sel = freq <= FMAX * 1.0001
-        l_s.set_data(freq[sel], amp[sel])
-        ax_s.set_xlim(0, FMAX)
-        ax_s.set_ylim(0, _limits(amp[sel], include=0.0)[1])
-        # (c) phase diagram + Poincare points
-        pc = np.asarray(r.poincare, dtype=float).reshape(-1, 2)
-        pc = pc[np.all(np.isfinite(pc), axis=1)]
-        l_p.set_data(X, V)
-        nd = _n_distinct(pc)
-        l_pc.set_data(pc[:, 0], pc[:, 1])
-        l_pc.set_markersize(4.5 if nd <= 32 else (2.0 if nd <= 500 else 1.2))
-        ax_p.set_xlim(*_limits(X, pc[:, 0]))
-        ax_p.set_ylim(*_limits(V, pc[:, 1]))
-        # (d) dynamic load
-        l_f.set_data(tw, Fk[wave])
-        ax_f.set_xlim(tw[0], tw[-1])
-        ax_f.set_ylim(*_limits(Fk[wave], include=0.0))
+def _fixed_layout(fig, axes):
+    """Fixed margins and fixed axis-label / title positions (``LAYOUT_IN``) instead of the constrained
+    layout, which (like matplotlib's placing of axis labels next to the measured tick labels) would be
+    recomputed at every draw. Room is left for tick labels of up to ~6 characters."""
+    W, H = fig.get_size_inches()
+    m = LAYOUT_IN
+    left, right = m["left"] / W, 1 - m["right"] / W
+    bottom, top = m["bottom"] / H, 1 - m["top"] / H
+    aw = (W * (right - left) - m["wgap"]) / 2
+    ah = (H * (top - bottom) - m["hgap"]) / 2
+    fig.set_layout_engine("none")
+    for k, ax in enumerate(axes):  # 2 x 2, row-major like response_panels
+        row, col = divmod(k, 2)
+        ax.set_position([left + col * (aw + m["wgap"]) / W, bottom + (1 - row) * (ah + m["hgap"]) / H,
+                         aw / W, ah / H])
+        ax.xaxis.set_major_locator(MaxNLocator(TICKS))
+        ax.yaxis.set_major_locator(MaxNLocator(TICKS))
+        ax.yaxis.set_label_coords(0, 0.5, transform=ax.transAxes + ScaledTranslation(
+            -m["ylabel"], 0, fig.dpi_scale_trans))
+        ax.xaxis.set_label_coords(0.5, 0, transform=ax.transAxes + ScaledTranslation(
+            0, -m["xlabel"], fig.dpi_scale_trans))
+        ax.set_title(ax.get_title(loc="left"), loc="left", y=1.0, pad=plots.STYLE["axes.titlepad"])
 
 
 class Explorer:
     """Explorer(load="light", *, transient=LIVE_TRANSIENT, periods=LIVE_PERIODS,
     samples_per_period=LIVE_SAMPLES_PER_PERIOD, lle_transient=LIVE_LLE_TRANSIENT,
     lle_periods=LIVE_LLE_PERIODS, bifurcation_param="Omega", bifurcation_points=BIFURCATION_POINTS,
-    bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, **values)
+    bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, live=None,
+    **values)
 
     The interactive app (see the module docstring). ``values`` set initial slider values (Omega=..., x0=...,
-    stiffness=..., damping=...). Show it by making it the last expression of a notebook cell (or
-    ``display(explorer.widget)``). Attributes: ``sliders`` (name -> FloatSlider), ``load``, ``stiffness``,
-    ``damping`` (Dropdowns), ``state`` (HTML: motion label, impact, LLE), ``info`` (HTML: parameters and
-    timing), ``image`` (Image: the response figure as PNG), ``figure`` (its matplotlib Figure),
-    ``reproduce_html`` (HTML), the bifurcation widgets ``bif_param``, ``bif_range``, ``bif_points``,
-    ``bif_button``, ``bif_image``, ``bif_pick``; results ``params``, ``response``, ``motion``, ``timing``
-    (ms per stage of the last update), ``bifurcation_data`` (the sweep Dataset).
+    stiffness=..., damping=...); a value outside its slider's range or parameters that ``Params`` refuses
+    raise ValueError. ``live``: None (ipympl's widget canvas if the backend is ipympl's), True (ipympl's
+    canvas; needs ipympl) or False (Agg canvas). Show the app by making it the last expression of a
+    notebook cell (or ``display(explorer.widget)``).
+
+    Attributes: ``sliders`` (name -> FloatSlider), ``load``, ``stiffness``, ``damping`` (Dropdowns),
+    ``state`` (HTML: motion label, impact, LLE), ``info`` (HTML: parameters and timing), ``figure`` /
+    ``canvas`` (the response Figure and its canvas), ``reproduce_html`` (HTML), the bifurcation widgets
+    ``bif_param``, ``bif_range``, ``bif_points``, ``bif_button``, ``bif_status`` and ``bif_figure`` /
+    ``bif_canvas``; results ``params``, ``response``, ``motion``, ``timing`` (ms per stage of the last
+    update), ``bifurcation_data`` (the sweep Dataset).
     """
 
     def __init__(self, load="light", *, transient=LIVE_TRANSIENT, periods=LIVE_PERIODS,
                  samples_per_period=LIVE_SAMPLES_PER_PERIOD, lle_transient=LIVE_LLE_TRANSIENT,
                  lle_periods=LIVE_LLE_PERIODS, bifurcation_param="Omega", bifurcation_points=BIFURCATION_POINTS,
-                 bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, **values):
+                 bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, live=None,
+                 **values):
         if load not in PAPER_LOADS:
             raise ValueError(f"load={load!r} is not a paper load case, allowed: {', '.join(PAPER_LOADS)}")
         if bifurcation_param not in SWEEPABLE:
             raise ValueError(f"bifurcation_param={bifurcation_param!r} is not sweepable, allowed: "
                              f"{', '.join(SWEEPABLE)}")
+        if live not in (None, True, False):
+            raise ValueError(f"live={live!r} is not allowed, allowed: None (auto), True, False")
+        self.live = _ipympl_active() if live is None else live
         self.transient = int(transient)
         self.periods = int(periods)
         self.samples_per_period = int(samples_per_period)
@@ -421,10 +248,9 @@ class Explorer:
         self.error = None
         self.timing = {}
         self.bifurcation_data = None
-        self._bif_fig = None
         self._bif_marker = None
+        self._bif_status_text = ""
         self._hold = False
-        self._view = _ResponseView()
 
         base = paper_params(load)
         init = {n: getattr(base, n) for n in PARAM_NAMES}
@@ -435,7 +261,17 @@ class Explorer:
         if unknown:
             raise ValueError(f"unknown initial values {sorted(unknown)}, allowed: {', '.join(SLIDERS)}, "
                              "stiffness, damping")
+        for name, v in values.items():
+            lo, hi = SLIDERS[name][:2]
+            if not (isinstance(v, (int, float, np.integer, np.floating)) and lo <= v <= hi):
+                raise ValueError(f"{name}={v!r} is out of the slider's range, allowed range [{lo}, {hi}]")
         init.update(values)
+        if stiffness not in STIFFNESS_MODELS:
+            raise ValueError(f"stiffness={stiffness!r} is not a known stiffness model, allowed: "
+                             f"{', '.join(STIFFNESS_MODELS)}")
+        if damping not in DAMPING_MODELS:
+            raise ValueError(f"damping={damping!r} is not a known damping reading, allowed: "
+                             f"{', '.join(DAMPING_MODELS)}")
 
         style = {"description_width": "3.2em"}
         lay = widgets.Layout(width="330px")
@@ -445,7 +281,6 @@ class Explorer:
                                     description=desc, continuous_update=False,
                                     readout_format=f".{_decimals(step)}f", style=style, layout=lay)
             s.add_class(f"gearlib-{name}")
-            s.observe(self._on_slider, names="value")
             self.sliders[name] = s
         self.load = widgets.Dropdown(options=list(PAPER_LOADS), value=load, description="load",
                                      style=style, layout=lay)
@@ -453,30 +288,24 @@ class Explorer:
                                           description="k(t)", style=style, layout=lay)
         self.damping = widgets.Dropdown(options=list(DAMPING_MODELS), value=damping, description="D(t)",
                                         style=style, layout=lay)
-        self.load.observe(self._on_load, names="value")
-        self.stiffness.observe(self._on_slider, names="value")
-        self.damping.observe(self._on_slider, names="value")
+        self.current_params()  # invalid initial parameters: the ValueError names the field
 
         self.state = widgets.HTML(layout=widgets.Layout(min_height="1.6em"))
         self.state.add_class("gearlib-state")
-        w_px, h_px = (int(round(x * DPI)) for x in FIGSIZE)
-        bw_px, bh_px = (int(round(x * DPI)) for x in BIF_FIGSIZE)
+        w_px = int(round(FIGSIZE[0] * DPI))
         self.info = widgets.HTML(layout=widgets.Layout(width=f"{w_px}px"))
         self.info.add_class("gearlib-info")
-        # explicit pixel size: a VBox would otherwise stretch (and blur) the image to its own width
-        self.image = widgets.Image(format="png", layout=widgets.Layout(
-            width=f"{w_px}px", height=f"{h_px}px", align_self="flex-start", object_fit="contain"))
-        self.image.add_class("gearlib-response")
         self.reproduce_html = widgets.HTML()
         self.reproduce_html.add_class("gearlib-reproduce")
 
-        # bifurcation panel
+        # bifurcation controls
         lo, hi = BIFURCATION_RANGES[bifurcation_param]
-        pmin, pmax, pstep, _ = SLIDERS[bifurcation_param]
+        pstep = SLIDERS[bifurcation_param][2]
         self.bif_param = widgets.Dropdown(options=list(SWEEPABLE), value=bifurcation_param,
                                           description="sweep", style={"description_width": "initial"},
                                           layout=widgets.Layout(width="150px"))
-        self.bif_range = widgets.FloatRangeSlider(value=(lo, hi), min=pmin, max=pmax, step=pstep,
+        self.bif_range = widgets.FloatRangeSlider(value=(lo, hi), min=SLIDERS[bifurcation_param][0],
+                                                  max=SLIDERS[bifurcation_param][1], step=pstep,
                                                   description="range", continuous_update=False,
                                                   readout_format=f".{_decimals(pstep)}f", style=style,
                                                   layout=widgets.Layout(width="360px"))
@@ -487,26 +316,28 @@ class Explorer:
                                          tooltip="sweep the parameter over the range (fast kernel)")
         self.bif_button.add_class("gearlib-bif-compute")
         self.bif_status = widgets.HTML("<i>press compute for the bifurcation diagram</i>")
-        self.bif_image = widgets.Image(format="png", layout=widgets.Layout(
-            width=f"{bw_px}px", height=f"{bh_px}px", align_self="flex-start", object_fit="contain"))
-        self.bif_image.add_class("gearlib-bifurcation")
-        self.bif_pick = widgets.FloatSlider(value=lo, min=lo, max=hi, step=pstep, description="pick",
-                                            continuous_update=False, disabled=True,
-                                            readout_format=f".{_decimals(pstep)}f", style=style,
-                                            layout=widgets.Layout(width=f"{bw_px}px"))
-        self.bif_pick.add_class("gearlib-bif-pick")
+        self.bif_status.add_class("gearlib-bif-status")
+
+        self._build_figures(base)
+
+        for s in self.sliders.values():
+            s.observe(self._on_control, names="value")
+        self.load.observe(self._on_load, names="value")
+        self.stiffness.observe(self._on_control, names="value")
+        self.damping.observe(self._on_control, names="value")
         self.bif_param.observe(self._on_bif_param, names="value")
         self.bif_button.on_click(lambda _b: self.compute_bifurcation())
-        self.bif_pick.observe(self._on_pick, names="value")
+        self.bif_canvas.mpl_connect("button_press_event", self._on_bif_click)
 
         controls = widgets.VBox([self.load, self.stiffness, self.damping,
                                  *[self.sliders[n] for n in SLIDERS]],
                                 layout=widgets.Layout(width="345px", min_width="345px", flex="0 0 auto"))
-        view = widgets.VBox([self.state, self.image, self.info], layout=widgets.Layout(flex="0 0 auto"))
+        view = widgets.VBox([self.state, self._slot(self.canvas), self.info],
+                            layout=widgets.Layout(flex="0 0 auto"))
         bif = widgets.VBox([widgets.HTML("<b>Bifurcation diagram</b> (Poincaré X over a parameter; "
-                                         "pick a value to see its response)"),
+                                         "click on it to pick a value and see its response)"),
                             widgets.HBox([self.bif_param, self.bif_range, self.bif_points, self.bif_button]),
-                            self.bif_status, self.bif_image, self.bif_pick])
+                            self.bif_status, self._slot(self.bif_canvas)])
         repro = widgets.VBox([widgets.HTML("<b>Reproduce this</b>"), self.reproduce_html])
         self.widget = widgets.VBox([widgets.HTML("<h3 style='margin:2px 0'>gearlib explorer</h3>"),
                                     widgets.HBox([controls, view]), bif, repro])
@@ -517,10 +348,46 @@ class Explorer:
     def _repr_mimebundle_(self, **kwargs):
         return self.widget._repr_mimebundle_(**kwargs)
 
+    @staticmethod
+    def _slot(canvas):
+        """The canvas itself if it is a widget (ipympl), else a note in its place."""
+        if isinstance(canvas, widgets.DOMWidget):
+            return canvas
+        return widgets.HTML("<i style='color:#555'>(figure on an Agg canvas: run <code>%matplotlib widget"
+                            "</code> before creating the Explorer to see it here)</i>")
+
+    def _build_figures(self, params):
+        """Build both figures once (see the module docstring) and put them on their canvases."""
+        fig = plots.response_panels(_blank_response(params), fmax=FMAX, figsize=FIGSIZE)
+        fig.set_dpi(DPI)
+        ax_w, ax_s, ax_p, ax_f = axes = fig.axes[:4]
+        self._axes = axes
+        self._lines = (ax_w.lines[0], ax_s.lines[0], ax_p.lines[0], ax_p.lines[1], ax_f.lines[-1])
+        with plots.style():
+            _fixed_layout(fig, axes)
+            self._note = fig.text(0.5, 0.5, "", ha="center", va="center", color="#b00020", visible=False,
+                                  bbox={"facecolor": "white", "edgecolor": "#b00020", "alpha": 0.9})
+            fig.draw_without_rendering()  # tick artists made in the house style (later ones copy them)
+        bif = plots.new_figure(figsize=BIF_FIGSIZE)
+        bif.set_dpi(DPI)
+        with plots.style():
+            ax = bif.add_subplot()
+            ax.text(0.5, 0.5, "press compute", transform=ax.transAxes, ha="center", va="center", color="0.5")
+        self._bif_ax = ax
+        if self.live:
+            _widget_canvas(fig, "gearlib-response", footer=False)
+            _widget_canvas(bif, "gearlib-bifurcation", footer=True)  # footer: x, y under the mouse
+        self.figure, self.bif_figure = fig, bif
+
     @property
-    def figure(self):
-        """The matplotlib Figure of the response panels (refilled in place by every update)."""
-        return self._view.fig
+    def canvas(self):
+        """The response figure's canvas (ipympl's widget canvas when live, else Agg)."""
+        return self.figure.canvas
+
+    @property
+    def bif_canvas(self):
+        """The bifurcation figure's canvas (ipympl's widget canvas when live, else Agg)."""
+        return self.bif_figure.canvas
 
     # ------------------------------------------------------------------------------------- values
     def values(self) -> dict:
@@ -573,16 +440,64 @@ class Explorer:
         m = classify(r, lle=lle)
         t3 = time.perf_counter()
         self.params, self.response, self.motion = p, r, m
-        self.image.value = self._view.render(r, self._title(p, m))
+        self.show_response(r)
         t4 = time.perf_counter()
         self.timing = {"simulate_ms": (t1 - t0) * 1e3, "lle_ms": (t2 - t1) * 1e3,
                        "classify_ms": (t3 - t2) * 1e3, "figure_ms": (t4 - t3) * 1e3,
                        "total_ms": (t4 - t0) * 1e3, "cpu_ms": (time.process_time() - c0) * 1e3}
+        self._sync_marker()
         self.info.value = self._info_html(p, r)
         self.reproduce_html.value = ("<pre style='font-size:11px;line-height:1.3;white-space:pre-wrap;"
                                      "margin:0'>" + html.escape(self.reproduce()) + "</pre>")
-        self.state.value = self._state_html(m)  # last: once the state shows, so does everything else
+        self.state.value = self._state_html(m)  # last: once the state shows, so does the rest of the text
         return m
+
+    def show_response(self, r):
+        """show_response(r): refill the response figure with response ``r`` (what
+        ``plots.response_panels(r)`` draws: lines and limits) and request a redraw (``draw_idle``). A
+        failed run shows what it recorded and its message; a run without samples leaves the lines empty."""
+        ax_w, ax_s, ax_p, ax_f = self._axes
+        l_w, l_s, l_p, l_pc, l_f = self._lines
+        tau, X, V, Fk = (np.asarray(a, dtype=float) for a in (r.tau, r.X, r.V, r.Fk))
+        Omega = r.params.Omega
+        if tau.size >= 2:
+            n_rec = (tau[-1] - tau[0]) * Omega / (2 * np.pi)
+            wave = _tail(tau, min(WAVE_PERIODS, max(1, int(round(n_rec)))), Omega)
+            tw = tau[wave]
+            bad = np.flatnonzero(~np.isfinite(X))
+            n_ok = bad[0] if bad.size else len(X)  # spectrum of the finite leading part
+            try:
+                freq, amp = spectrum(tau[:n_ok], X[:n_ok], Omega)
+            except ValueError:  # too short for one period
+                freq, amp = np.array([0.0, FMAX]), np.full(2, np.nan)
+            sel = freq <= FMAX * 1.0001
+            pc = np.asarray(r.poincare, dtype=float).reshape(-1, 2)
+            pc = pc[np.all(np.isfinite(pc), axis=1)]
+            l_w.set_data(tw, X[wave])
+            l_s.set_data(freq[sel], amp[sel])
+            l_p.set_data(X, V)
+            l_pc.set_data(pc[:, 0], pc[:, 1])
+            if len(pc):
+                nd = _n_distinct(pc)
+                l_pc.set_markersize(4.5 if nd <= 32 else (2.0 if nd <= 500 else 1.2))
+            l_f.set_data(tw, Fk[wave])
+            ax_w.set_xlim(tw[0], tw[-1])
+            ax_f.set_xlim(tw[0], tw[-1])
+            ax_s.set_autoscaley_on(True)
+            for ax in self._axes:
+                ax.relim()
+                ax.autoscale_view()
+            if np.any(np.isfinite(amp[sel])):
+                ax_s.set_ylim(bottom=0)
+        else:
+            for line in self._lines:
+                line.set_data([], [])
+        if r.success:
+            self._note.set_visible(False)
+        else:
+            self._note.set_text(r.message or "integration failed")
+            self._note.set_visible(True)
+        self.canvas.draw_idle()
 
     @staticmethod
     def state_text(m) -> str:
@@ -593,30 +508,23 @@ class Explorer:
 
     def _state_html(self, m):
         color = {"periodic": "#1f5fa8", "chaotic": "#c4232b", "quasi-periodic": "#e08a12"}.get(m.kind, "#555")
-        return (f"<div style='font-size:15px'><b style='color:{color}'>{html.escape(m.label)}</b>"
-                f"<span> | impact: {html.escape(str(m.impact))} | LLE: "
-                f"{'n/a' if not math.isfinite(m.lle) else f'{m.lle:+.4f}'} per τ</span></div>")
-
-    @staticmethod
-    def _title(p, m):
-        return (f"Ω = {p.Omega:g}, ζ = {p.zeta:g}, b = {p.b:g}, μ = {p.mu:g}, Fm/Fa = "
-                f"{(p.Fm / p.Fa) if p.Fa else math.inf:.3g}:  {m.label}, {m.impact or 'n/a'}")
+        label, rest = self.state_text(m).split(" | ", 1)
+        return (f"<div style='font-size:15px'><b style='color:{color}'>{html.escape(label)}</b>"
+                f"<span> | {html.escape(rest)}</span></div>")
 
     def _info_html(self, p, r):
         t = self.timing
         msg = "" if r.success else f"<span style='color:#b00020'>{html.escape(r.message)}</span><br>"
+        drawn = "; the frame is drawn when the browser asks" if self.live else ""
         return (f"<div style='font-size:11px;color:#555'>{msg}Fm/Fa = "
                 f"{(p.Fm / p.Fa) if p.Fa else math.inf:.3g}; fast kernel, transient {self.transient}, "
                 f"{self.periods} recorded periods, LLE over {self.lle_periods}; update "
                 f"{t['total_ms']:.0f} ms (simulate {t['simulate_ms']:.0f}, LLE {t['lle_ms']:.0f}, classify "
-                f"{t['classify_ms']:.0f}, figure {t['figure_ms']:.0f})</div>")
+                f"{t['classify_ms']:.0f}, figure {t['figure_ms']:.0f}{drawn})</div>")
 
-    def _on_slider(self, change):
-        if self._hold:
-            return
-        self.update()
-        if change is not None and change.get("owner") is self.sliders.get(self.bif_param.value):
-            self._sync_marker()
+    def _on_control(self, change):
+        if not self._hold:
+            self.update()
 
     def _on_load(self, change):
         loads = PAPER_LOADS[change["new"]]
@@ -634,7 +542,8 @@ class Explorer:
         (simulate_ms, lle_ms, classify_ms, figure_ms, total_ms: wall-clock; cpu_ms: the process' CPU
         time, less sensitive to other load on the machine); Omega takes the ``values`` in turn (default n
         distinct values over 0.35 ... 2.45, periodic and chaotic states), so every update computes and draws
-        new data. Restores Omega."""
+        new data. On the Agg canvas figure_ms includes the render; on ipympl's the render follows the
+        browser's request and is not counted. Restores Omega."""
         if values is None:
             values = np.round(np.linspace(0.35, 2.45, max(int(n), 2)), 2)
         values = [float(v) for v in values]
@@ -702,13 +611,23 @@ class Explorer:
         r.value = (lo, hi)
         r.min, r.max = pmin, pmax
 
+    def _sweep(self, params, name, values, x0, v0):
+        """The one sweep call of the explorer (fast kernel, every point from (x0, v0))."""
+        return sweep(params, name, values, transient=self.bifurcation_transient,
+                     record=self.bifurcation_record,  # renamed to periods= on main
+                     x0=x0, v0=v0, progress=False)
+
     def compute_bifurcation(self, param=None, lo=None, hi=None, points=None):
-        """compute_bifurcation(param=None, lo=None, hi=None, points=None) -> xarray.Dataset
+        """compute_bifurcation(param=None, lo=None, hi=None, points=None) -> xarray.Dataset or None
 
         Sweep ``param`` (default: the drop-down's) over [lo, hi] (default: the range slider's) at ``points``
-        values from the current initial state (``sweeps.sweep``, start="zero", fast kernel), draw the
-        diagram (``plots.bifurcation``, coloured by impact state) and enable the pick slider."""
+        values from the current initial state (``sweeps.sweep``, start="zero", fast kernel) and draw the
+        diagram (``plots.bifurcation``, coloured by impact state) with the marker line at the parameter's
+        current value. Returns None (and says why in ``bif_status``) for an empty range or invalid
+        parameters."""
         if param is not None:
+            if param not in SWEEPABLE:
+                raise ValueError(f"param={param!r} is not sweepable, allowed: {', '.join(SWEEPABLE)}")
             self.bif_param.value = param
         if lo is not None or hi is not None:
             cur = self.bif_range.value
@@ -730,151 +649,85 @@ class Explorer:
         self.bif_button.disabled = True
         try:
             v = self.values()
-            values = np.linspace(lo, hi, n)
             t0 = time.perf_counter()
-            ds = sweep(p, name, values, transient=self.bifurcation_transient, record=self.bifurcation_record,
-                       x0=v["x0"], v0=v["v0"], progress=False)
+            ds = self._sweep(p, name, np.linspace(lo, hi, n), v["x0"], v["v0"])
             elapsed = time.perf_counter() - t0
+            fig, ax = self.bif_figure, self._bif_ax
+            with plots.style():
+                ax.clear()
+                plots.bifurcation(ds, param=name, color_by="impact", ax=ax, markersize=BIF_MARKERSIZE)
+                self._bif_marker = ax.axvline(v[name], color=MARKER_COLOR, lw=1.2, alpha=0.9)
+                fig.set_layout_engine("constrained")
+                fig.draw_without_rendering()  # lay out once for these tick labels, then keep it
+                fig.set_layout_engine("none")
             self.bifurcation_data = ds
-            fig = _bifurcation_figure(ds, param=name, color_by="impact", figsize=BIF_FIGSIZE)
-            fig.set_dpi(DPI)
-            ax = fig.axes[0]
-            self._bif_marker = ax.axvline(v[name] if name in v else lo, color="#2ca02c", lw=1.2, alpha=0.9)
-            self._bif_fig = fig
-            fig.canvas.draw()
-            fig.set_layout_engine("none")
-            step = SLIDERS[name][2]
-            self._hold = True
-            try:
-                pk = self.bif_pick
-                pk.min, pk.max = min(pk.min, lo), max(pk.max, hi)
-                pk.step = step
-                pk.readout_format = f".{_decimals(step)}f"
-                pk.value = float(np.clip(v[name], lo, hi))
-                pk.min, pk.max = lo, hi
-                pk.description = f"pick {SLIDERS[name][3]}"
-                pk.disabled = False
-            finally:
-                self._hold = False
-            self._sync_marker()
-            self.bif_status.value = (f"<span style='font-size:11px;color:#555'>{n} values of {name} in "
-                                     f"[{lo:g}, {hi:g}], transient {self.bifurcation_transient}, "
-                                     f"{self.bifurcation_record} Poincaré points each, from (x0, v0) = "
-                                     f"({v['x0']:g}, {v['v0']:g}); {elapsed:.2f} s</span>")
+            self._bif_status_text = (f"{n} values of {name} in [{lo:g}, {hi:g}], transient "
+                                     f"{self.bifurcation_transient}, {self.bifurcation_record} Poincaré points "
+                                     f"each, from (x0, v0) = ({v['x0']:g}, {v['v0']:g}); {elapsed:.2f} s")
+            self._sync_marker(force=True)
             return ds
         finally:
             self.bif_button.disabled = False
 
-    def _on_pick(self, change):
-        if self._hold or self.bifurcation_data is None:
-            return
-        name = self.bifurcation_data.attrs.get("name", self.bif_param.value)
-        val = _rounded(name, change["new"])
+    def pick(self, value):
+        """pick(value) -> Motion: set the swept parameter of the bifurcation diagram to ``value`` (on its
+        slider's step grid, clipped to the diagram's range) and show that point's response, as a click on
+        the diagram at x = value does. Needs a computed diagram."""
+        if self.bifurcation_data is None:
+            raise ValueError("pick: no bifurcation diagram yet, call compute_bifurcation() first")
+        if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value)):
+            raise ValueError(f"pick: value={value!r} is not a finite number")
+        name = self.bifurcation_data.attrs["name"]
+        lo, hi = self._bif_range()
+        val = _rounded(name, min(max(_snapped(name, value), lo), hi))
         if _rounded(name, self.sliders[name].value) != val:
-            self.sliders[name].value = val  # -> update() and _sync_marker() via _on_slider
-        else:
-            self._sync_marker()
+            self.sliders[name].value = val  # -> update() -> _sync_marker()
+        return self.motion
 
-    def _sync_marker(self):
-        """Move the diagram's marker line (and the pick slider) to the swept parameter's current value."""
-        if self._bif_fig is None or self.bifurcation_data is None:
+    def _bif_range(self):
+        ds = self.bifurcation_data
+        name = ds.attrs["name"]
+        return float(ds[name].min()), float(ds[name].max())
+
+    def _on_bif_click(self, event):
+        """button_press_event on the bifurcation canvas: a left click in the axes picks its x value
+        (not while the toolbar's zoom / pan mode is on)."""
+        toolbar = getattr(event.canvas, "toolbar", None)
+        if (event.inaxes is not self._bif_ax or event.button != 1 or event.xdata is None
+                or self.bifurcation_data is None or (toolbar is not None and toolbar.mode)):
             return
-        name = self.bifurcation_data.attrs.get("name", self.bif_param.value)
+        self.pick(float(event.xdata))
+
+    def _sync_marker(self, force=False):
+        """Move the diagram's marker line to the swept parameter's current value (redraw if it moved)."""
+        if self.bifurcation_data is None:
+            return
+        name = self.bifurcation_data.attrs["name"]
         val = _rounded(name, self.sliders[name].value)
+        lo, hi = self._bif_range()
+        inside = lo <= val <= hi
+        if not force and list(self._bif_marker.get_xdata()) == [val, val] \
+                and self._bif_marker.get_visible() == inside:
+            return
         self._bif_marker.set_xdata([val, val])
-        lo, hi = float(self.bifurcation_data[name].min()), float(self.bifurcation_data[name].max())
-        self._bif_marker.set_visible(lo <= val <= hi)
-        if lo <= val <= hi and abs(self.bif_pick.value - val) > 1e-12:
-            self._hold = True
-            try:
-                self.bif_pick.value = val
-            finally:
-                self._hold = False
-        self.bif_image.value = _png(self._bif_fig)
+        self._bif_marker.set_visible(inside)
+        sym = plots.PARAM_SYMBOLS.get(name, name)
+        where = f"marker at {sym} = {val:g}" if inside else f"{sym} = {val:g} is outside the diagram"
+        self.bif_status.value = (f"<span style='font-size:11px;color:#555'>{self._bif_status_text}; "
+                                 f"<b class='gearlib-picked'>{html.escape(where)}</b></span>")
+        self.bif_canvas.draw_idle()
 
 
 # ----------------------------------------------------------------------------------------- timing
 def measure_update_ms(n=5, explorer=None, **kwargs) -> float:
     """measure_update_ms(n=5, explorer=None, **kwargs) -> float
 
-    Median compute time [ms] of one explorer update (simulate + LLE + classify + figure to PNG) at the live
-    default resolution, over ``n`` updates with different Omega (``Explorer.update_timing``). Builds a
-    headless ``Explorer(**kwargs)`` (its first update compiles / loads the kernels and is not counted)."""
-    ex = explorer if explorer is not None else Explorer(**kwargs)
-    ex.update()  # warm-up (figure template, kernel caches)
-    return ex.update_timing(n)["total_ms"]
-
-
-# ----------------------------------------------------------------------------------------- notebook
-NOTEBOOK_PATH = "notebooks/00_explore.ipynb"
-
-_INTRO = """\
-# gearlib explorer
-
-Move a slider and the gear pair's motion is recomputed at once (fast compiled kernel): the four panels show
-the time-domain waveform, the spectrum, the phase diagram with the Poincaré points and the dynamic load; the
-line above them gives the motion state (period-*n*, chaos, quasi-periodic), the impact state and the
-largest Lyapunov exponent. Sliders update when released; a focused slider also takes the arrow keys, and
-its number can be typed over.
-
-Below the response: the bifurcation diagram for a chosen parameter and range (press **compute**); the
-**pick** slider moves the marker line over the diagram and shows that point's response. **Reproduce this**
-gives the exact `gearlib` calls and the command line for the state on screen.
-
-Everything lives in `gearlib.explore` (`Explorer`); this notebook only starts it."""
-
-_PARAMETERS = """\
-import os
-
-quick = os.environ.get("GEARLIB_QUICK") == "1"  # reduced resolution (make test)
-load = "light"                                 # "light" (Fm/Fa = 0.5) or "heavy" (Fm/Fa = 2)
-bifurcation_param = "Omega"                    # one of Omega, zeta, b, mu, Fm, Fa, phi
-bifurcation_points = 41 if quick else 201"""
-
-_APP = """\
-from gearlib.explore import Explorer
-
-explorer = Explorer(load=load, bifurcation_param=bifurcation_param, bifurcation_points=bifurcation_points)
-explorer.compute_bifurcation()
-explorer"""
-
-_REPRO_MD = """\
-The state on screen, as code (the same text as **Reproduce this** in the app, at the time this cell runs):"""
-
-_REPRO = """\
-print(explorer.reproduce())
-explorer.timing"""
-
-
-def notebook():
-    """notebook() -> nbformat.NotebookNode: the explorer notebook (no outputs; one cell tagged
-    ``parameters`` for papermill)."""
-    import nbformat
-
-    nb = nbformat.v4.new_notebook()
-    nb.cells = [
-        nbformat.v4.new_markdown_cell(_INTRO),
-        nbformat.v4.new_code_cell(_PARAMETERS, metadata={"tags": ["parameters"]}),
-        nbformat.v4.new_code_cell(_APP),
-        nbformat.v4.new_markdown_cell(_REPRO_MD),
-        nbformat.v4.new_code_cell(_REPRO),
-    ]
-    for i, c in enumerate(nb.cells):
-        c["id"] = f"explore-{i}"
-    nb.metadata = {
-        "kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"},
-        "language_info": {"name": "python"},
-    }
-    return nb
-
-
-def write_notebook(path=NOTEBOOK_PATH):
-    """Write ``notebook()`` to ``path`` (nbformat v4, no outputs)."""
-    import nbformat
-
-    nbformat.write(notebook(), str(path))
-    return path
-
-
-if __name__ == "__main__":  # python -m gearlib.explore [PATH]
-    print(write_notebook(sys.argv[1] if len(sys.argv) > 1 else NOTEBOOK_PATH))
+    Median compute time [ms] of one explorer update (simulate + LLE + classify + figure refill and Agg
+    render) at the live default resolution, over ``n`` updates with different Omega
+    (``Explorer.update_timing``). Builds a headless ``Explorer(live=False, **kwargs)`` (its first update
+    compiles / loads the kernels and is not counted)."""
+    if explorer is None:
+        kwargs.setdefault("live", False)
+        explorer = Explorer(**kwargs)
+    explorer.update()  # warm-up (kernel caches, first draw)
+    return explorer.update_timing(n)["total_ms"]
