@@ -155,8 +155,11 @@ def _widget_canvas(fig, css_class, footer):
     """Put ``fig`` on ipympl's widget canvas (with its manager and toolbar; not registered with pyplot)
     and return the canvas: no header, not resizable (the layouts are in inches), the footer (mouse
     coordinates) only if ``footer``."""
-    from ipympl.backend_nbagg import Canvas, FigureManager
-
+    try:
+        from ipympl.backend_nbagg import Canvas, FigureManager
+    except ImportError as exc:
+        raise ImportError("Explorer(live=True) needs ipympl (the widget canvas), which is not installed; "
+                          "live=False keeps the figures on Agg") from exc
     # HiDPI screens scale the figure's dpi from the first canvas' dpi; the figure got an Agg canvas at
     # the house style's dpi before it was set to DPI
     fig._original_dpi = fig.dpi
@@ -354,7 +357,8 @@ class Explorer:
         if isinstance(canvas, widgets.DOMWidget):
             return canvas
         return widgets.HTML("<i style='color:#555'>(figure on an Agg canvas: run <code>%matplotlib widget"
-                            "</code> before creating the Explorer to see it here)</i>")
+                            "</code> before creating the Explorer, or pass <code>live=True</code>, to see it "
+                            "here)</i>")
 
     def _build_figures(self, params):
         """Build both figures once (see the module docstring) and put them on their canvases."""
@@ -714,7 +718,7 @@ class Explorer:
         sym = plots.PARAM_SYMBOLS.get(name, name)
         where = f"marker at {sym} = {val:g}" if inside else f"{sym} = {val:g} is outside the diagram"
         self.bif_status.value = (f"<span style='font-size:11px;color:#555'>{self._bif_status_text}; "
-                                 f"<b class='gearlib-picked'>{html.escape(where)}</b></span>")
+                                 f"<b>{html.escape(where)}</b></span>")
         self.bif_canvas.draw_idle()
 
 
