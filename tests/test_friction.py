@@ -66,7 +66,7 @@ def test_ref29_has_no_reversal_and_none_is_zero():
 
 
 def test_unknown_friction_model():
-    with pytest.raises(ValueError, match=r"friction='coulomb'.*allowed: paper, ref29, none"):
+    with pytest.raises(ValueError, match=r"friction='coulomb'.*allowed: paper, dissipative, ref29, none"):
         fr.direction(PAPER, [0.1], "coulomb")
 
 
