@@ -1,11 +1,22 @@
-"""Reproduction scorecard: the statement table, evaluation, determinism, formatting, failing checks."""
+"""Reproduction scorecard: the statement table, stated_states, the batch, evaluation, determinism, diagnosis,
+formatting, the cache and the readings. The command line is in test_scorecard_cli.py."""
 import copy
+import json
+import math
+import os
 import re
 
+import numpy as np
 import pytest
 
+from gearlib import engine
 from gearlib import scorecard as sc
+from gearlib.analysis import MARGINAL_EXTENSION
 from gearlib.model import paper_params
+from gearlib.scorecard import batch as sc_batch
+from gearlib.scorecard import cache as sc_cache
+from gearlib.scorecard import identification as sc_ident
+from gearlib.scorecard import statements as sc_stmt
 
 #: A small resolution: enough for robust states (P1 at Omega = 0.3) and fast.
 TINY = sc.Resolution(transient=200, record=128, steps_per_period=128, range_points=2, sweep_factor=1.0,
@@ -22,11 +33,12 @@ def by_id(table, *ids):
     return [rows[i] for i in ids]
 
 
+# ----------------------------------------------------------------------------------------- the table
 def test_table_parses_with_required_fields(table):
     assert len(table) >= 40
     for r in table:
         assert set(sc.FIELDS) <= set(r)
-        assert r["check"] in sc.CHECKS and r["kind"] in sc.KINDS and r["load"] in sc.LOADS
+        assert r["check"] in sc.CHECKS and r["kind"] in sc_stmt.KINDS and r["load"] in sc_stmt.LOADS
         assert r["statement"] and r["quote"] and r["stated"]
         if r["check"] == "point":
             assert r["value"] and all(isinstance(v, float) for v in r["value"])
@@ -34,7 +46,7 @@ def test_table_parses_with_required_fields(table):
             assert r["lo"] < r["hi"]
     ids = [r["id"] for r in table]
     assert len(ids) == len(set(ids))
-    assert {r["section"] for r in table} == set(sc.SECTIONS)
+    assert {r["section"] for r in table} == set(sc_stmt.SECTIONS)
     assert {"light", "heavy"} <= {r["load"] for r in table}
     assert {"motion", "impact", "model"} == {r["kind"] for r in table}
 
@@ -50,20 +62,119 @@ def test_table_holds_the_issue_examples(table):
 
 
 def test_invalid_rows_raise(table, tmp_path):
-    bad = copy.deepcopy(by_id(table, "O02")[0])
-    bad["check"] = "sometimes"
-    with pytest.raises(ValueError, match="O02.*check"):
-        sc._validate(bad)
-    bad = copy.deepcopy(by_id(table, "O02")[0])
-    bad["stated"] = "P2.5"
-    with pytest.raises(ValueError, match="stated"):
-        sc._validate(bad)
+    bad = dict(copy.deepcopy(by_id(table, "O02")[0]), check="sometimes")
+    with pytest.raises(ValueError, match="O02.*check='sometimes'.*allowed: point, range"):
+        sc_stmt.validate_row(bad)
+    bad = dict(copy.deepcopy(by_id(table, "O02")[0]), stated="P2.5")
+    with pytest.raises(ValueError, match="O02.*stated='P2.5'"):
+        sc_stmt.validate_row(bad)
+    bad = dict(copy.deepcopy(by_id(table, "Z04")[0]), lo=0.2)
+    with pytest.raises(ValueError, match="Z04.*lo < hi"):
+        sc_stmt.validate_row(bad)
     p = tmp_path / "t.csv"
     p.write_text("id,section\nX1,3.2\n")
     with pytest.raises(ValueError, match="missing columns"):
         sc.load_statements(p)
+    with pytest.raises(ValueError, match="O02.*check"):   # evaluate validates the rows it is given
+        sc.evaluate(resolution=TINY, statements=[dict(by_id(table, "O02")[0], check="sometimes")])
 
 
+def test_values_of_each_check(table):
+    o01, z11, o18 = by_id(table, "O01", "Z11", "O18")
+    assert sc_stmt.values(o01, TINY) == [sc_stmt.rounded(0.1 + 0.68 / 3), sc_stmt.rounded(0.1 + 2 * 0.68 / 3)]
+    assert sc_stmt.values(z11, TINY) == [0.19, 0.15, 0.068, 0.061, 0.05]
+    sweep = sc_stmt.values(o18, sc.QUICK)
+    assert len(sweep) == sc.QUICK.sweep_size(81) == 41 and sweep[0] == 0.2 and sweep[-1] == 2.2
+
+
+def test_out_of_range_value_names_the_statement(table):
+    bad = dict(by_id(table, "Z05")[0], id="T9", value=(-0.1,))
+    with pytest.raises(ValueError, match=r"statement T9: zeta=-0\.1 is out of range, allowed range \[0\.0, 10\.0\]"):
+        sc.evaluate(resolution=TINY, statements=[bad])
+
+
+# ----------------------------------------------------------------------------------------- stated_states
+def test_stated_states_fig9_at_the_printed_value():
+    s = sc.stated_states("9", 0.83)
+    assert s == {"motion": ("P2",), "impact": ("single-sided",), "ids": ("O05", "O06")}   # ranges are open
+
+
+def test_stated_states_ranges_and_figure_ranges():
+    s = sc.stated_states("10", 0.941)        # O10 (Fig. 10) and the open ranges O07, O08 of Figs. 9-12
+    assert s["ids"] == ("O07", "O08", "O10")
+    assert s["motion"] == ("P2", "P4") and s["impact"] == ("single-sided",)
+    assert sc.stated_states("20", 0.19) == {"motion": ("P1",), "impact": ("single-sided",), "ids": ("Z03", "Z11")}
+    assert sc.stated_states("39", 1.0)["impact"] == ("none", "single-sided")   # 'never double-sided'
+    assert sc.stated_states("25", 0.02) == {"motion": (), "impact": (), "ids": ()}
+
+
+def test_stated_states_whole_figure_and_panels():
+    assert sc.stated_states("9")["ids"] == ("O05", "O06", "O07", "O08", "O09")
+    six = sc.stated_states("6")["ids"]        # every panel; the compare row O19 states no single state
+    assert six == ("O01", "O04", "O18", "O20")
+    assert sc.stated_states("6b")["ids"] == ("O20",)
+    assert sc.stated_states("6a")["ids"] == ("O01", "O04", "O18")
+    with pytest.raises(ValueError, match="figure='nine'"):
+        sc.stated_states("nine")
+    with pytest.raises(ValueError, match="value='x'"):
+        sc.stated_states("9", "x")
+
+
+def test_stated_states_finds_every_point_row(table):
+    for r in table:
+        if r["check"] != "point" or r["kind"] == "model":
+            continue
+        for v in r["value"]:
+            s = sc.stated_states(r["figure"].split("-")[0], v)
+            assert r["id"] in s["ids"]
+            want = sc_stmt.tokens(r["stated"]) if r["kind"] == "motion" else (
+                ("none", "single-sided") if r["stated"] == "never double-sided" else (r["stated"],))
+            assert set(want) <= set(s["motion" if r["kind"] == "motion" else "impact"])
+
+
+# ----------------------------------------------------------------------------------------- the batch
+def test_batch_deduplicates_and_groups_like_the_engine():
+    """Points of several table groups (light/heavy share the tables, mu = 0 has its own) in one batch give the
+    engine's numbers for the same Params; a point is computed once; a label needed later is computed then."""
+    b = sc_batch.Batch(TINY)
+    light, heavy, mu0 = paper_params("light"), paper_params("heavy"), paper_params("light", mu=0.0)
+    specs = [sc_batch.Spec(light, "Omega", 1.5), sc_batch.Spec(heavy, "b", 0.5), sc_batch.Spec(mu0, None, None),
+             sc_batch.Spec(light, "zeta", 0.15)]
+    keys = [b.want(s, motion=False) for s in specs] + [b.want(specs[0], motion=False)]
+    assert len(b.pending) == 4 and keys[0] == keys[-1]
+    b.run()
+    params = [light.replace(Omega=1.5), heavy.replace(b=0.5), mu0, light.replace(zeta=0.15)]
+    ref = engine.run_batch(params, np.zeros(4), np.zeros(4), transient=TINY.transient, periods=TINY.record,
+                           steps_per_period=TINY.steps_per_period)
+    assert [(b.get(k).x_min, b.get(k).x_max) for k in keys[:4]] == [tuple(e) for e in ref["extremes"][:, :2]]
+    assert b.get(keys[0]).label == "?" and b.get(keys[0]).impact == "single-sided"   # chaos: no period
+    b.want(specs[1], motion=True)            # a periodic point has its label already: not run again
+    assert not b.pending
+    b.want(specs[0], motion=True)            # the label is now needed: computed again, with the LLE
+    b.run()
+    st = b.get(keys[0])
+    assert st.label == "chaos" and st.lle > 0.01 and (st.x_min, st.x_max) == tuple(ref["extremes"][0, :2])
+
+
+def test_marginal_point_is_continued_not_called_a_torus(monkeypatch):
+    """Heavy load, Omega = 2.05 sits next to the P2 -> P1 period doubling: after 500 transient periods the
+    period-2 orbit has not converged to the period test's tolerance and its exponent is ~0, which reads
+    as a torus. The batch continues such points (MARGINAL_EXTENSION x transient) and finds the period; with
+    the continuation switched off the same point is called quasi-periodic."""
+    assert MARGINAL_EXTENSION == 8
+    spec = sc_batch.Spec(paper_params("heavy"), "Omega", 2.05)
+    b = sc_batch.Batch(sc.PUBLICATION)
+    key = b.want(spec)
+    b.run()
+    assert b.get(key).label == "P2"
+    monkeypatch.setattr(sc_batch, "unresolved", lambda kind: False)
+    b = sc_batch.Batch(sc.PUBLICATION)
+    key = b.want(spec)
+    b.run()
+    assert b.get(key).label == "quasi-periodic" and b.get(key).kind == "quasi-periodic"
+
+
+# ----------------------------------------------------------------------------------------- evaluation
 def test_evaluation_is_deterministic_and_matches_robust_states(table):
     stmts = by_id(table, "O02", "O03", "B02")
     a = sc.evaluate(resolution=TINY, statements=stmts)
@@ -73,7 +184,15 @@ def test_evaluation_is_deterministic_and_matches_robust_states(table):
     assert all(r["match"] for r in a), a
     assert a[0]["computed"] == "P1" and a[1]["computed"] == "none"
     assert all(r["cause"] == "" for r in a)
-    assert set(a[0]) >= {"id", "statement", "computed", "match", "cause"}
+    assert tuple(a[0]) == sc.ROW_FIELDS
+
+
+def test_evaluate_many_equals_one_by_one(table):
+    stmts = by_id(table, "O02", "V2", "B03")
+    setups = [sc.reading_setup(), sc.reading_setup(stiffness="rectangular", Fm=0.12)]
+    many = sc.evaluate_many(setups, resolution=TINY, statements=stmts)
+    assert many == [sc.evaluate(s, resolution=TINY, statements=stmts) for s in setups]
+    assert many[0] != many[1]                 # the set-up reaches the computation
 
 
 def test_wrong_statement_is_a_mismatch_with_a_cause(table):
@@ -82,20 +201,24 @@ def test_wrong_statement_is_a_mismatch_with_a_cause(table):
     rows = sc.evaluate(resolution=TINY, statements=[wrong, wrong_impact])
     assert [r["match"] for r in rows] == [False, False]
     assert rows[0]["computed"] == "P1"
-    assert rows[0]["cause"] and "P3" in rows[0]["cause"]
-    assert rows[1]["cause"]
+    assert rows[0]["cause"].startswith("P3 reached neither from 8 other initial states nor within +-8% of "
+                                       "Omega=0.3 (seen: P1: 4)")
+    assert rows[1]["cause"].startswith("double-sided reached neither")
     assert sc.summary(rows) == "scorecard: 0/2 statements matched (0.0%)"
+    assert sc.evaluate(resolution=TINY, statements=[wrong], diagnose=False)[0]["cause"] == ""
 
 
 def test_range_and_sweep_checks(table):
     rng = dict(by_id(table, "O01")[0], id="T3")                       # Omega < 0.78: P1
     never = dict(by_id(table, "O18")[0], id="T4", lo=0.2, hi=0.6, n=5)  # never double-sided
     has = dict(by_id(table, "O09")[0], id="T5", lo=0.2, hi=0.6, n=5, stated="P1")
-    missing = dict(has, id="T6", stated="P7")
+    missing = dict(has, id="T6", stated="P7", note="hand-written")
     rows = sc.evaluate(resolution=TINY, statements=[rng, never, has, missing])
     assert [r["match"] for r in rows] == [True, True, True, False]
-    assert "all 2 interior points" in rows[0]["computed"]
-    assert "P7" in rows[3]["cause"]
+    assert rows[0]["computed"] == "P1 at all 2 interior points"
+    assert rows[2]["computed"] == "P1: 5 (of 5 values)"
+    assert re.fullmatch(r"P7: not found in \[\S+, 0\.8\] nor from 8 other initial states inside "
+                        r"\(note: hand-written\)", rows[3]["cause"])
 
 
 def test_fig5_ks_check_can_fail(table):
@@ -106,7 +229,8 @@ def test_fig5_ks_check_can_fail(table):
     assert "4 zeta" in bad["cause"]
 
 
-def test_summary_markdown_sections_and_report(table, tmp_path):
+# ----------------------------------------------------------------------------------------- report, cache
+def test_summary_markdown_sections_and_report(tmp_path):
     rows = [{"id": "A", "section": "3.2", "param": "Omega", "figure": "8", "load": "light", "statement": "a|b",
              "stated": "P1", "computed": "P1", "match": True, "cause": "", "note": "", "quote": "q"},
             {"id": "B", "section": "4", "param": "Omega", "figure": "6", "load": "heavy", "statement": "c",
@@ -114,18 +238,41 @@ def test_summary_markdown_sections_and_report(table, tmp_path):
             {"id": "C", "section": "3.3", "param": "zeta", "figure": "20", "load": "light", "statement": "d",
              "stated": "P1", "computed": "P1", "match": True, "cause": "", "note": "", "quote": "q"}]
     assert sc.summary(rows) == "scorecard: 2/3 statements matched (66.7%)"
-    assert re.fullmatch(r"scorecard: \d+/\d+ statements matched \(\d+\.\d%\)", sc.summary(rows))
     md = sc.to_markdown(rows)
     assert md.splitlines()[0].startswith("| id |") and "a\\|b" in md and "**no**" in md
     assert [r["id"] for r in sc.section_rows(rows, "3.2")] == ["A", "B"]
     assert [r["id"] for r in sc.section_rows(rows, "3.2", conclusion=False)] == ["A"]
     assert [r["id"] for r in sc.section_rows(rows, "Conclusion")] == ["B"]
     p1 = sc.write_report(rows, tmp_path / "r1.md", identification=[{"damping": "mean", "score": 80.0}])
-    p2 = sc.write_report(rows, tmp_path / "r2.md", identification=[{"damping": "mean", "score": 80.0}])
+    p2 = sc.write_report(rows, tmp_path / "sub" / "r2.md", identification=[{"damping": "mean", "score": 80.0}])
     t1, t2 = open(p1).read(), open(p2).read()
-    assert t1 == t2 and "scorecard: 2/3" in t1 and "why" in t1 and "Parameter identification" in t1
+    assert t1 == t2 == sc.report_text(rows, identification=[{"damping": "mean", "score": 80.0}])
+    assert "scorecard: 2/3" in t1 and "- **B** c: computed P2. Likely cause: why" in t1
+    assert "## 3.2 Rotational speed Omega (1/1)" in t1 and "Parameter identification" in t1
+    assert sorted(os.listdir(tmp_path)) == ["r1.md", "sub"]   # no temporary file left
 
 
+def test_cache_round_trip_and_key(monkeypatch, tmp_path):
+    monkeypatch.delenv("GEARLIB_NO_CACHE", raising=False)
+    monkeypatch.setattr(sc_cache, "CACHE_DIR", tmp_path / "cache")
+    table_file = sc_stmt.DATA_PATH
+    k_quick = sc_cache.cache_key(sc.QUICK, True, table_file)
+    assert k_quick == sc_cache.cache_key(sc.QUICK, True, table_file)
+    assert k_quick not in (sc_cache.cache_key(sc.PUBLICATION, True, table_file),
+                           sc_cache.cache_key(sc.QUICK, False, table_file))
+    other = tmp_path / "t.csv"
+    other.write_bytes(table_file.read_bytes() + b"\n")
+    assert sc_cache.cache_key(sc.QUICK, True, other) != k_quick
+    rows = [{"id": "A", "match": True, "cause": ""}]
+    assert sc_cache.load(k_quick) is None
+    sc_cache.store(k_quick, rows)
+    assert sc_cache.load(k_quick) == rows
+    assert os.listdir(tmp_path / "cache") == [f"scorecard-{k_quick}.json"]
+    monkeypatch.setenv("GEARLIB_NO_CACHE", "1")
+    assert sc_cache.cache_key(sc.QUICK, True, table_file) is None
+
+
+# ----------------------------------------------------------------------------------------- readings
 def test_reading_setup_keeps_the_force_ratio():
     s = sc.reading_setup(damping="constant", stiffness="rectangular", Fm=0.12, phi=1.0)
     light, heavy = s("light"), s("heavy", Omega=1.5)
@@ -133,8 +280,18 @@ def test_reading_setup_keeps_the_force_ratio():
     assert heavy.Omega == 1.5 and light.damping == "constant" and light.stiffness == "rectangular"
     assert light.phi == 1.0
     assert sc.reading_setup()("light") == paper_params("light")
-    with pytest.raises(ValueError, match="damping"):
+    with pytest.raises(ValueError, match="damping='viscous'"):
         sc.reading_setup(damping="viscous")
+
+
+def test_setup_of_fields_ratio_and_changes():
+    s = sc.setup_of(friction="ref29", Fm=0.12)
+    assert s("heavy").Fa == 0.12 / 2.0 and s("light").Fa == 0.12 / 0.5 and s("light").friction == "ref29"
+    assert s("light", friction="none", mu=0.0).friction == "none"   # the Fig. 5 variants override the reading
+    assert sc.setup_of(Fm=0.12, Fa=0.3)("heavy").Fa == 0.3
+    assert sc.setup_of()("heavy") == paper_params("heavy")
+    with pytest.raises(ValueError, match=r"zeta=-1 is out of range, allowed range \[0.0, 10.0\]"):
+        sc.setup_of(zeta=-1)
 
 
 def test_reading_setup_bore_ratio_and_the_bore_stage_filter():
@@ -143,22 +300,20 @@ def test_reading_setup_bore_ratio_and_the_bore_stage_filter():
     assert "bore_ratio" not in sc.reading_setup().reading
     assert sc.reading_setup(bore_ratio=0.5)("heavy") == paper_params("heavy")
     # only the potential-energy shape depends on the bore ratio; the stage skips the others
-    assert sc._bore_matters("potential-energy", 0.3)
-    assert not sc._bore_matters("rectangular", 0.3) and not sc._bore_matters("constant", 0.3)
+    assert sc_ident._bore_matters("potential-energy", 0.3)
+    assert not sc_ident._bore_matters("rectangular", 0.3) and not sc_ident._bore_matters("constant", 0.3)
 
 
-def test_marginal_point_is_continued_not_called_a_torus(monkeypatch):
-    """Heavy load, Omega = 2.05 sits next to the P2 -> P1 period doubling: after 500 transient periods the
-    period-2 orbit has not converged to the period test's tolerance and its exponent is ~0, which reads
-    as a torus. The engine continues such points (MARGINAL_EXTENSION x transient) and finds the period; with
-    the continuation switched off the same point is called quasi-periodic."""
-    spec = (paper_params("heavy"), "Omega", 2.05)
-    eng = sc._Engine(sc.PUBLICATION)
-    key = eng.want(spec)
-    eng.run()
-    assert eng.get(key).label == "P2"
-    monkeypatch.setattr(sc._Engine, "_extend_marginal", lambda self, keys, fields, final: None)
-    eng = sc._Engine(sc.PUBLICATION)
-    key = eng.want(spec)
-    eng.run()
-    assert eng.get(key).label == "quasi-periodic"
+def test_identify_ranks_scores_and_best_reading(table):
+    stmts = by_id(table, "V1", "O02", "O03")
+    t = sc.identify(resolution=TINY, statements=stmts, top=1, robustness=0.05,
+                    grid={"damping": ("mean", "paper"), "stiffness": ("potential-energy",), "Fm": (0.1, 0.12),
+                          "phi": (0.0,)})
+    assert t["score"].is_monotonic_decreasing
+    top = t.iloc[0]
+    assert (top["damping"], top["matched"], top["total"]) == ("mean", 3, 3)   # 'paper' fails V1 (4 zeta)
+    assert t.attrs["reproduced_by"]["V1"] and all(lab.startswith("mean/") for lab, _ in t.attrs["reproduced_by"]["V1"])
+    assert not math.isnan(top["score_nbhd"])
+    best = sc.best_reading(t)
+    assert best["damping"] == "mean" and best["phi"] == 0.0
+    assert json.loads(json.dumps(best)) == best

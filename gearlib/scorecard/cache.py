@@ -1,0 +1,79 @@
+"""The on-disk cache of ``evaluate()`` rows for the default set-up, and atomic text files.
+
+``make figures`` and the notebooks evaluate the same scorecard several times; the rows of the default
+set-up (``paper_params``, the whole table) are kept in ``CACHE_DIR`` as JSON. The key hashes every source
+file of gearlib (``.py`` and ``.csv``), the statement table read, the resolution used and whether causes were
+diagnosed, so any change recomputes. ``GEARLIB_NO_CACHE=1`` disables the cache. Every file is written to a temporary file beside the
+target and renamed into place (``write_text_atomic``): a reader never sees half a file, and two processes
+writing the same entry do not collide.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+__all__ = ["CACHE_DIR", "cache_key", "load", "store", "write_text_atomic"]
+
+#: Folder of the cached rows (``build/cache`` of the source tree).
+CACHE_DIR = Path(__file__).resolve().parents[2] / "build" / "cache"
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def write_text_atomic(path, text) -> None:
+    """write_text_atomic(path, text): write ``text`` (UTF-8) to a temporary file in the folder of ``path``,
+    then rename it to ``path`` (``os.replace``: atomic on one file system)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def cache_key(res, diagnose, table) -> str | None:
+    """cache_key(res, diagnose, table) -> the entry name of the rows at resolution ``res`` (a
+    ``Resolution``) of the statement table file ``table``, or None when ``GEARLIB_NO_CACHE`` is set."""
+    if os.environ.get("GEARLIB_NO_CACHE"):
+        return None
+    h = hashlib.sha256()
+    for f in sorted(_PACKAGE.rglob("*")):
+        if f.suffix in (".py", ".csv") and "__pycache__" not in f.parts:
+            h.update(f.relative_to(_PACKAGE).as_posix().encode())
+            h.update(f.read_bytes())
+    h.update(Path(table).read_bytes())
+    h.update(repr((res, bool(diagnose))).encode())
+    return h.hexdigest()[:24]
+
+
+def _path(key):
+    return CACHE_DIR / f"scorecard-{key}.json"
+
+
+def load(key):
+    """load(key) -> the cached rows, or None (no key, no entry, or an unreadable one)."""
+    if key is None:
+        return None
+    try:
+        return json.loads(_path(key).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def store(key, rows) -> None:
+    """store(key, rows): keep the rows (no-op without a key; a read-only tree is not an error)."""
+    if key is None:
+        return
+    try:
+        CACHE_DIR.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(_path(key), json.dumps(rows))
+    except OSError:
+        pass

@@ -1,0 +1,217 @@
+"""The statement table ``gearlib/data/paper_statements.csv``: parsing, validation and the values each row checks.
+
+One row per motion or impact state the paper's text states (Secs. 3.1-3.4 and the Conclusion, both loads).
+A row names the swept parameter (the others are the section's set-up, ``gearlib.paper_params``: Sec. 3.2
+mu = zeta = 0.07, b = 1; Sec. 3.3 mu = 0.07, Omega = 1, b = 1; Sec. 3.4 zeta = mu = 0.07, Omega = 1), a value
+(or a ``;``-list of values) or a range [lo, hi], the kind of check and the stated quantity:
+
+``point``     the state at the value(s); every value must match.
+``range``     the state at ``Resolution.range_points`` evenly spaced interior points of (lo, hi).
+``all``       a sweep of [lo, hi] (``n`` values at publication resolution); every value must match.
+``contains``  a sweep of [lo, hi]; every listed state ("P2 and P4") must occur somewhere.
+``windows``   a sweep of [lo, hi]; at least ``stated`` separate chaos windows.
+``compare``   the chaotic fraction of a sweep is larger under light than under heavy load.
+``fig5``      Fig. 5: mu = 0 equals Kahraman & Singh (1991), and the peak-to-peak order of X, P and Y.
+"""
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..validate import choice, number
+
+__all__ = ["DATA_PATH", "FIELDS", "CHECKS", "KINDS", "LOADS", "SECTIONS", "PARAMS", "IMPACTS", "FIG5",
+           "SECTION_TITLES", "load_statements", "validate_row", "tokens", "values", "loads", "rounded", "fmt",
+           "stated_states"]
+
+DATA_PATH = Path(__file__).resolve().parents[1] / "data" / "paper_statements.csv"
+FIELDS = ("id", "section", "figure", "load", "kind", "param", "value", "lo", "hi", "check", "n", "stated",
+          "statement", "quote", "note")
+CHECKS = ("point", "range", "all", "contains", "windows", "compare", "fig5")
+KINDS = ("motion", "impact", "model")
+LOADS = ("light", "heavy", "both")
+SECTIONS = ("3.1", "3.2", "3.3", "3.4", "4")
+PARAMS = ("Omega", "zeta", "b", "mu")
+IMPACTS = ("none", "single-sided", "double-sided", "never double-sided")
+FIG5 = ("equals K&S", "X > P", "P > Y")
+#: Section titles used by the report.
+SECTION_TITLES = {"3.1": "3.1 Model validation (Fig. 5)", "3.2": "3.2 Rotational speed Omega",
+                  "3.3": "3.3 Damping ratio zeta", "3.4": "3.4 Gear backlash b", "4": "4 Conclusion"}
+#: Checks whose rows state one state over a set of values (``stated_states``); the others state a count or
+#: a comparison.
+_STATE_CHECKS = ("point", "range", "all", "contains")
+
+
+def rounded(v) -> float:
+    """rounded(v) -> v rounded to 10 significant digits (stable keys and labels)."""
+    return float(f"{float(v):.10g}")
+
+
+def fmt(v) -> str:
+    """fmt(v) -> the rounded value as short text ('0.83')."""
+    return f"{rounded(v):g}"
+
+
+def tokens(stated) -> tuple:
+    """tokens(stated) -> ('P2', 'P4') for 'P2 or P4' and for 'P2 and P4'."""
+    return tuple(t.strip() for t in re.split(r"\s+(?:or|and)\s+", stated.strip()) if t.strip())
+
+
+def _valid_motion(tok):
+    return bool(re.fullmatch(r"P[1-9][0-9]*", tok)) or tok in ("chaos", "periodic", "quasi-periodic")
+
+
+def _check_stated(row):
+    st, chk = row["stated"], row["check"]
+    if chk == "fig5":
+        if st not in FIG5:
+            return f"stated={st!r}, allowed for fig5: {', '.join(FIG5)}"
+    elif chk == "windows":
+        if not st.isdigit():
+            return f"stated={st!r} must be the least number of chaos windows"
+    elif chk == "compare":
+        if st != "chaos light > heavy":
+            return f"stated={st!r}, allowed for compare: 'chaos light > heavy'"
+    elif row["kind"] == "impact":
+        if st not in IMPACTS:
+            return f"stated={st!r}, allowed impact states: {', '.join(IMPACTS)}"
+    elif row["kind"] == "motion" and not all(_valid_motion(t) for t in tokens(st)):
+        return f"stated={st!r}: motion states are P<n>, chaos, periodic, joined by 'or' / 'and'"
+    return None
+
+
+def validate_row(row) -> None:
+    """validate_row(row): ValueError naming the statement, the field and its allowed values if a parsed row
+    (``load_statements``) is inconsistent."""
+    sid = row["id"]
+    try:
+        for name, allowed in (("section", SECTIONS), ("kind", KINDS), ("load", LOADS), ("param", PARAMS),
+                              ("check", CHECKS)):
+            choice(name, row[name], allowed, name)
+    except ValueError as exc:
+        raise ValueError(f"statement {sid}: {exc}") from None
+    chk = row["check"]
+    problem = None
+    if chk == "point" and not row["value"]:
+        problem = "a point statement needs a value"
+    elif chk in ("range", "all", "contains", "windows", "compare") and (
+            row["lo"] is None or row["hi"] is None or not row["lo"] < row["hi"]):
+        problem = f"check={chk!r} needs lo < hi, got lo={row['lo']!r}, hi={row['hi']!r}"
+    elif chk in ("all", "contains", "windows", "compare") and not row["n"]:
+        problem = f"check={chk!r} needs the sweep size n"
+    problem = problem or _check_stated(row)
+    problem = problem or next((f"empty {f}" for f in ("statement", "quote") if not row[f]), None)
+    if problem:
+        raise ValueError(f"statement {sid}: {problem}")
+
+
+def _parse(raw):
+    row = {f: (raw.get(f) or "").strip() for f in FIELDS}
+    row["value"] = tuple(float(t) for t in row["value"].split(";") if t.strip())
+    row["lo"] = float(row["lo"]) if row["lo"] else None
+    row["hi"] = float(row["hi"]) if row["hi"] else None
+    row["n"] = int(row["n"]) if row["n"] else None
+    return row
+
+
+def load_statements(path=None) -> list:
+    """load_statements(path=None) -> list of dicts
+
+    The statement table (default ``DATA_PATH``) with ``value`` a tuple of floats, ``lo``/``hi`` floats or
+    None and ``n`` an int or None; every row validated (ValueError names the statement and the field)."""
+    path = Path(path) if path is not None else DATA_PATH
+    with open(path, newline="", encoding="utf-8") as fh:
+        reader = csv.DictReader(fh)
+        missing = [f for f in FIELDS if f not in (reader.fieldnames or ())]
+        if missing:
+            raise ValueError(f"{path}: missing columns {', '.join(missing)}")
+        rows = [_parse(raw) for raw in reader]
+    for row in rows:
+        validate_row(row)
+    ids = [r["id"] for r in rows]
+    dup = sorted({i for i in ids if ids.count(i) > 1})
+    if dup:
+        raise ValueError(f"{path}: duplicate statement ids {', '.join(dup)}")
+    return rows
+
+
+def values(row, res) -> list:
+    """values(row, res) -> the parameter values a row is checked at (rounded): its point values, the
+    ``res.range_points`` interior points of a range, or the ``res.sweep_size(n)`` values of a sweep."""
+    chk, lo, hi = row["check"], row["lo"], row["hi"]
+    if chk == "point":
+        return [rounded(v) for v in row["value"]]
+    if chk == "range":
+        m = res.range_points
+        return [rounded(lo + (hi - lo) * k / (m + 1)) for k in range(1, m + 1)]
+    if chk in ("all", "contains", "windows", "compare"):
+        return [rounded(v) for v in np.linspace(lo, hi, res.sweep_size(row["n"]))]
+    return []
+
+
+def loads(row) -> tuple:
+    """loads(row) -> the load cases of a row: ('light',), ('heavy',) or both."""
+    return ("light", "heavy") if row["load"] == "both" else (row["load"],)
+
+
+def _figures(cell):
+    """'9-12' -> (9, 12, ''); '6a' -> (6, 6, 'a'); '8' -> (8, 8, '')."""
+    m = re.fullmatch(r"(\d+)([a-z]?)(?:-(\d+))?", cell.strip())
+    if m is None:
+        raise ValueError(f"figure={cell!r} is not a figure, allowed: a number with an optional panel "
+                         "letter ('8', '6a') or a range of figures ('9-12')")
+    first = int(m.group(1))
+    return first, int(m.group(3) or first), m.group(2)
+
+
+def _covers(cell, figure):
+    lo, hi, panel = _figures(cell)
+    num, _, want = _figures(figure)
+    return lo <= num <= hi and (not panel or not want or panel == want)
+
+
+def _at(row, value):
+    if row["check"] == "point":
+        return value in [rounded(v) for v in row["value"]]
+    return row["check"] == "range" and row["lo"] < value < row["hi"]
+
+
+def stated_states(figure, value=None, *, statements=None) -> dict:
+    """stated_states(figure, value=None, *, statements=None) -> dict(motion=, impact=, ids=)
+
+    The motion and impact states the statement table (default ``load_statements()``) states for a paper
+    figure ("8", "29", "6a", ...) at a parameter value. Rules:
+
+    * figure: a row's figure cell covers it when the number is inside the cell's range ("9-12" covers 9,
+      10, 11, 12) and the panels agree (a cell without a panel, "6", covers "6a" and "6b"; a query without a
+      panel, "6", takes the rows of every panel);
+    * value: a ``point`` row whose value list holds it (10 significant digits) or a ``range`` row with
+      lo < value < hi (open, as the paper's "0.83 < Omega < 1.04" and as the scorecard checks interior
+      points only: Fig. 9 at Omega = 0.83 gives O05, O06, not the ranges O07/O08); ``value=None``: every
+      ``point``, ``range``, ``all`` and ``contains`` row of the figure (``windows``, ``compare`` and the
+      Fig. 5 model rows state no single state and are left out).
+
+    Returns ``motion``: the stated motion tokens ('P2', 'P4', 'chaos', 'periodic', ...), ``impact``: the
+    stated impact states ('never double-sided' expands to 'none', 'single-sided'), ``ids``: the rows used;
+    each tuple in table order without repeats."""
+    rows = load_statements() if statements is None else list(statements)
+    figure = str(figure).strip()
+    _figures(figure)
+    if value is not None:
+        value = rounded(number("value", value))
+    motion, impact, ids = [], [], []
+    for row in rows:
+        if row["kind"] not in ("motion", "impact") or row["check"] not in _STATE_CHECKS:
+            continue
+        if not _covers(row["figure"], figure) or (value is not None and not _at(row, value)):
+            continue
+        ids.append(row["id"])
+        if row["kind"] == "motion":
+            motion += tokens(row["stated"])
+        else:
+            impact += (["none", "single-sided"] if row["stated"] == "never double-sided" else [row["stated"]])
+    return {"motion": tuple(dict.fromkeys(motion)), "impact": tuple(dict.fromkeys(impact)),
+            "ids": tuple(ids)}
