@@ -5,6 +5,7 @@ import json
 import math
 import os
 import re
+import stat
 
 import numpy as np
 import pytest
@@ -250,6 +251,7 @@ def test_summary_markdown_sections_and_report(tmp_path):
     assert "scorecard: 2/3" in t1 and "- **B** c: computed P2. Likely cause: why" in t1
     assert "## 3.2 Rotational speed Omega (1/1)" in t1 and "Parameter identification" in t1
     assert sorted(os.listdir(tmp_path)) == ["r1.md", "sub"]   # no temporary file left
+    assert stat.S_IMODE(os.stat(p1).st_mode) == 0o644          # not mkstemp's 0600
 
 
 def test_cache_round_trip_and_key(monkeypatch, tmp_path):

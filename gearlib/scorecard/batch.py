@@ -2,8 +2,8 @@
 
 A point is a ``Spec`` (the set-up's Params with the swept field replaced by a value) started from (x0, v0).
 ``Batch.want`` collects points, ``Batch.run`` integrates the pending ones with ``engine.run_batch`` and
-``engine.lyapunov_many`` (one call per group of shared coefficient tables, ``engine.TABLE_FIELDS``; each group
-one ``engine.Points``, so no Params is built per point) and ``Batch.get`` returns a point's ``State``.
+``engine.lyapunov_many`` (one call per group of shared coefficient tables, ``engine.groups``; each group one
+``engine.Points``, validated at once, so no Params is built per point) and ``Batch.get`` returns a point's ``State``.
 
 The state of a point, from the paper's initial state X = X' = 0 (Secs. 3.2-3.4): Poincare points over
 ``record`` periods after ``transient`` periods; the period by ``analysis.detect_period``; for a point without
@@ -23,9 +23,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..analysis import MARGINAL_EXTENSION, MAX_PERIOD, PERIOD_RTOL, Motion, decide, detect_period, impact_state
-from ..analysis import unresolved
-from ..engine import POINT_FIELDS, TABLE_FIELDS, Points, lyapunov_many, run_batch
+from ..analysis import (MARGINAL_EXTENSION, MAX_PERIOD, PERIOD_RTOL, Motion, decide, detect_period, impact_state,
+                        unresolved)
+from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, run_batch
 from ..model import FLOAT_FIELDS, Params
 from ..validate import number
 from .statements import loads, values
@@ -35,12 +35,13 @@ __all__ = ["Spec", "State", "Batch", "SetupMemo", "point_spec", "fig5_specs", "r
 
 class Spec(NamedTuple):
     """Spec(base, name, value): the Params ``base`` with the field ``name`` replaced by ``value`` (``name``
-    None: ``base`` itself). Hashable: the key of a point, with its initial state."""
+    None: ``base`` itself). Hashable: with its initial state, the key of a point. Reads as a Params (``spec.b``
+    is the value where b is swept, else ``base.b``), so ``engine.groups`` groups specs by their tables."""
     base: Params
     name: str | None
     value: float | None
 
-    def field(self, f):
+    def __getattr__(self, f):
         return self.value if f == self.name else getattr(self.base, f)
 
 
@@ -117,14 +118,11 @@ def request(batch, row, setup) -> None:
 
 
 def _points(specs):
-    """The specs split by shared coefficient tables: list of (Points, index array)."""
-    by_key = {}
-    for i, s in enumerate(specs):
-        by_key.setdefault(tuple(getattr(s.base, f) for f in TABLE_FIELDS), []).append(i)
+    """The specs split by shared coefficient tables (``engine.groups``): list of (Points, index array)."""
     out = []
-    for idx in by_key.values():
-        arrays = {f: np.array([specs[i].field(f) for i in idx], dtype=float) for f in POINT_FIELDS}
-        out.append((Points.of(specs[idx[0]].base, **arrays), np.asarray(idx)))
+    for group, idx in groups(specs):
+        arrays = {f: np.array([getattr(s, f) for s in group], dtype=float) for f in POINT_FIELDS}
+        out.append((Points.of(group[0].base, **arrays), idx))
     return out
 
 
@@ -176,10 +174,10 @@ class Batch:
     def _classify(self, keys, X0, V0, need_motion, transient, lle_periods):
         """One pass from (X0, V0): ``transient`` periods, ``res.record`` recorded. Returns (states, final)."""
         S, P = self.res.steps_per_period, len(keys)
-        groups = _points([k[0] for k in keys])
+        tables = _points([k[0] for k in keys])
         out = {"poincare_X": np.empty((P, self.res.record)), "poincare_V": np.empty((P, self.res.record)),
                "extremes": np.empty((P, 4)), "status": np.empty(P, np.int64), "final": np.empty((P, 2))}
-        for pts, idx in groups:
+        for pts, idx in tables:
             r = run_batch(pts, X0[idx], V0[idx], transient=transient, periods=self.res.record, steps_per_period=S)
             for name, a in out.items():
                 a[idx] = r[name]
@@ -189,7 +187,7 @@ class Batch:
                   for i in range(P)]
         lle = np.full(P, np.nan)
         todo = np.array([status[i] == 0 and period[i] is None and need_motion[i] for i in range(P)], dtype=bool)
-        for pts, idx in groups:
+        for pts, idx in tables:
             sel = todo[idx]
             if sel.any():
                 fin = out["final"][idx[sel]]
@@ -207,6 +205,6 @@ class Batch:
                 label = Motion(kind, per).label
             else:
                 kind, label = None, "?"
-            imp = impact_state(ext[i, 0], ext[i, 1], spec.field("b"))
+            imp = impact_state(ext[i, 0], ext[i, 1], spec.b)
             states.append(State(kind, label, str(imp), float(lle[i]), float(ext[i, 0]), float(ext[i, 1])))
         return states, out["final"]
