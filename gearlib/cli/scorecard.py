@@ -91,7 +91,8 @@ def register(subparsers) -> None:
                     "statement (with --Fm and no --Fa, Fa follows the printed ratio Fm/Fa = 0.5 light, 2 heavy); "
                     "--load only picks the load whose values the JSON 'reading' lists.")
     add_param_options(p)
-    p.add_argument("--quick", action="store_true", help="reduced resolution (scorecard.QUICK; about a minute)")
+    p.add_argument("--quick", action="store_true",
+                   help="reduced resolution (scorecard.QUICK: shorter runs, coarser sweeps)")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object: matched, total, reading, statements")
     p.set_defaults(func=_run)
