@@ -1,0 +1,200 @@
+"""Two-parameter maps: motion class, largest Lyapunov exponent and impact state over any two parameters, and
+an engineer's operating map in physical units (pinion speed x backlash at a given torque).
+
+Every cell is integrated from the same initial state (X, X') = (x0, v0), as ``state`` does: ``transient``
+mesh periods, then ``periods`` recorded Poincare points, all cells in one parallel engine call
+(``engine.run_batch``). The impact state comes from the integrator's extremes (``analysis.impact_codes``,
+paper Sec. 2.1) and the motion from the labelling rule ``analysis.decide`` on the cell's Poincare points
+and largest Lyapunov exponent, so a cell equals ``state`` at its parameters. The exponent is computed as
+``state`` computes it, from the cell's final state, by Benettin's method (``engine.lyapunov_many``,
+``LLE_TRANSIENT`` + ``LLE_PERIODS`` periods) for every cell whose points do not repeat. A cell whose
+points repeat with period p (the criterion of ``analysis.detect_period``) sits on a periodic orbit, and
+there the exponent is, exactly, the Floquet exponent log|lambda_max| / (p T) of the orbit's monodromy
+matrix (``engine.monodromy`` over p periods from the final state; Oseledets' theorem for a periodic orbit,
+e.g. Parker & Chua 1989, Sec. 5.3): equal to Benettin's estimate to ~1e-10 when the multipliers are real
+(``tests/test_tangent.py``), to the estimate's own averaging error when they are a complex pair, and
+~30 times cheaper (the tangent integration dominates the cost of a map).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from . import engine as _engine
+from .analysis import IMPACT_STATES, MAX_PERIOD, PERIOD_RTOL, decide, impact_codes
+from .engine import LLE_PERIODS, LLE_TRANSIENT, PERIODS, POINT_FIELDS, STEPS_PER_PERIOD, TRANSIENT, Points
+from .model import FLOAT_FIELDS, Params, paper_params
+from .validate import choice, integer, number
+
+__all__ = ["motion_map", "operating_map", "axis", "strict_periods", "benchmark_map", "MAP_FIELDS"]
+
+#: Parameters a map can span (per-point engine fields).
+MAP_FIELDS = POINT_FIELDS
+#: Averaging periods of the exponent in ``benchmark_map`` (as ``sweeps.SWEEP_LLE_PERIODS``).
+BENCH_LLE_PERIODS = 300
+
+
+def axis(spec) -> tuple:
+    """axis(spec) -> (name, values): ``"Omega:0.2:2.2:200"`` (name:start:stop:num, num >= 2, start != stop)
+    or a (name, values) pair, validated (name in MAP_FIELDS, values in the field's range)."""
+    if isinstance(spec, str):
+        parts = spec.split(":")
+        if len(parts) != 4:
+            raise ValueError(f"axis={spec!r} must be name:start:stop:num, e.g. Omega:0.2:2.2:200")
+        name, a, b, k = parts
+        try:
+            a, b, k = float(a), float(b), int(k)
+        except ValueError:
+            raise ValueError(f"axis={spec!r} must be name:start:stop:num with numbers start, stop and an "
+                             "integer num") from None
+        choice("name", name, MAP_FIELDS, "map parameter")
+        lo, hi, lo_open = FLOAT_FIELDS[name]
+        number(f"{name} start", a, lo, hi, lo_open=lo_open)
+        number(f"{name} stop", b, lo, hi, lo_open=lo_open)
+        if a == b:
+            raise ValueError(f"axis={spec!r}: start = stop = {a}, allowed: a range with start != stop")
+        values = np.linspace(a, b, integer(f"{name} num", k, 2, 10**5))
+    else:
+        name, values = spec
+        choice("name", name, MAP_FIELDS, "map parameter")
+        values = np.asarray(values, dtype=float).ravel()
+        if values.size < 2:
+            raise ValueError(f"{name} has {values.size} values, allowed: at least 2 (a grid of 1 x 1 is no map)")
+    return name, values
+
+
+def strict_periods(X, V, max_period: int = MAX_PERIOD, rtol: float = PERIOD_RTOL) -> np.ndarray:
+    """strict_periods(X, V, max_period=64, rtol=1e-6) -> (P,) int: the criterion of ``analysis.detect_period``
+    (every point i and i + p agree within rtol * max(1, spread) per column) vectorised over cells; 0 where
+    no period up to max_period is found (or the data are not finite). Used to choose how a cell's exponent
+    is computed; the label is always ``analysis.decide``'s."""
+    pts = np.stack([X, V], axis=-1)
+    finite = np.all(np.isfinite(pts.reshape(len(pts), -1)), axis=1)
+    tol = rtol * np.maximum(1.0, np.ptp(np.where(finite[:, None, None], pts, 0.0), axis=1))     # (P, 2)
+    out = np.zeros(len(pts), np.int64)
+    todo = np.flatnonzero(finite)
+    X, V = pts[..., 0], pts[..., 1]
+    for p in range(1, min(int(max_period), pts.shape[1] // 2) + 1):
+        if todo.size == 0:
+            break
+        ok = np.all(np.abs(X[todo, p:] - X[todo, :-p]) <= tol[todo, 0, None], axis=1)     # X first: most fail
+        cand = todo[ok]
+        ok2 = np.all(np.abs(V[cand, p:] - V[cand, :-p]) <= tol[cand, 1, None], axis=1)
+        out[cand[ok2]] = p
+        todo = np.setdiff1d(todo, cand[ok2], assume_unique=True)
+    return out
+
+
+def _exponents(points, res, periods_found, lle_transient, lle_periods, S):
+    """Largest Lyapunov exponent of every cell (module docstring): Floquet where periodic, else Benettin."""
+    P = len(points)
+    lle = np.full(P, np.nan)
+    ok = res["status"] == 0
+    fin = res["final"]
+    T = 2 * np.pi / points.field("Omega")
+    for p in np.unique(periods_found[ok & (periods_found > 0)]):
+        idx = np.flatnonzero(ok & (periods_found == p))
+        _, M, st = _engine.monodromy(points.take(idx), fin[idx, 0], fin[idx, 1], periods=int(p), steps_per_period=S)
+        lam = np.abs(np.linalg.eigvals(M)).max(axis=1)
+        with np.errstate(divide="ignore"):
+            lle[idx] = np.where(st == 0, np.log(lam) / (p * T[idx]), np.nan)
+    idx = np.flatnonzero(ok & (periods_found == 0))
+    if idx.size:
+        lle[idx] = _engine.lyapunov_many(points.take(idx), fin[idx, 0], fin[idx, 1], transient=lle_transient,
+                                         periods=lle_periods, steps_per_period=S)
+    return lle
+
+
+def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int = PERIODS, x0: float = 0.0,
+               v0: float = 0.0, lle_transient: int = LLE_TRANSIENT, lle_periods: int = LLE_PERIODS,
+               steps_per_period: int = STEPS_PER_PERIOD) -> xr.Dataset:
+    """motion_map(params, x, y, *, transient=500, periods=200, x0=0.0, v0=0.0, lle_transient=200,
+    lle_periods=600, steps_per_period=256) -> xarray.Dataset
+
+    Motion class, largest Lyapunov exponent and impact state over the grid of two parameters ``x`` and
+    ``y`` (``axis`` specs: "Omega:0.2:2.2:200" or (name, values)), the other parameters from ``params``.
+    Dataset on dims (x name, y name): ``motion`` (the labels of ``state``: "P1", "chaos", "quasi-periodic",
+    "diverged"), ``kind``, ``period`` (0 if none), ``lle`` (per unit tau), ``impact`` ("none",
+    "single-sided", "double-sided", "n/a"), ``x_min``, ``x_max``, ``Fk_min``, ``Fk_max``, ``status``."""
+    if not isinstance(params, Params):
+        raise ValueError(f"params={params!r} must be a gearlib.Params")
+    (xn, xv), (yn, yv) = axis(x), axis(y)
+    if xn == yn:
+        raise ValueError(f"y={yn!r} must differ from x={xn!r}")
+    transient = integer("transient", transient, 0, 10**7)
+    periods = integer("periods", periods, 2, 10**6)
+    lle_transient = integer("lle_transient", lle_transient, 0, 10**7)
+    lle_periods = integer("lle_periods", lle_periods, 1, 10**7)
+    x0, v0 = _engine.check_state(x0, v0)
+    gx, gy = np.meshgrid(xv, yv, indexing="ij")
+    pts = Points.of(params, **{xn: gx.ravel(), yn: gy.ravel()})
+    res = _engine.run_batch(pts, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
+    PX, PV = res["poincare_X"], res["poincare_V"]
+    lle = _exponents(pts, res, strict_periods(PX, PV), lle_transient, lle_periods, steps_per_period)
+    n = len(pts)
+    motion = np.empty(n, dtype=object)
+    kind = np.empty(n, dtype=object)
+    period = np.zeros(n, np.int64)
+    for i in range(n):
+        if res["status"][i] != 0:
+            motion[i] = kind[i] = "diverged"
+            continue
+        k, p, _ = decide(np.column_stack([PX[i], PV[i]]), lle[i], k01=False)
+        kind[i] = k
+        motion[i] = f"P{p}" if k == "periodic" else ("chaos" if k == "chaotic" else k)
+        period[i] = p if k == "periodic" else 0
+    ext = res["extremes"]
+    codes = impact_codes(ext[:, 0], ext[:, 1], pts.field("b"))
+    impact = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "n/a")
+    dims = (xn, yn)
+    shape = (xv.size, yv.size)
+    ds = xr.Dataset({"motion": (dims, motion.reshape(shape).astype(str)), "kind": (dims, kind.reshape(shape).astype(str)),
+                     "period": (dims, period.reshape(shape)), "lle": (dims, lle.reshape(shape)),
+                     "impact": (dims, impact.reshape(shape).astype(str)),
+                     "x_min": (dims, ext[:, 0].reshape(shape)), "x_max": (dims, ext[:, 1].reshape(shape)),
+                     "Fk_min": (dims, ext[:, 2].reshape(shape)), "Fk_max": (dims, ext[:, 3].reshape(shape)),
+                     "status": (dims, res["status"].reshape(shape))},
+                    coords={xn: xv, yn: yv})
+    ds.attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
+    ds.attrs.update(x=xn, y=yn, transient=transient, periods=periods, x0=x0, v0=v0, lle_transient=lle_transient,
+                    lle_periods=lle_periods, steps_per_period=steps_per_period,
+                    lle_method="Floquet exponent where the points repeat, else Benettin from the final state")
+    ds["lle"].attrs["units"] = "per unit dimensionless time tau"
+    return ds
+
+
+def operating_map(rpm, backlash_um, torque_Nm: float, *, gear=None, error_um: float = 2.0, zeta: float = 0.07,
+                  mu: float = 0.07, b_n_um: float = 10.0, **kwargs) -> xr.Dataset:
+    """operating_map(rpm, backlash_um, torque_Nm, *, gear=None, error_um=2.0, zeta=0.07, mu=0.07, b_n_um=10.0,
+    **kwargs) -> xarray.Dataset
+
+    ``motion_map`` over pinion speed ``rpm`` (values) x total backlash ``backlash_um`` [um] (values) of a
+    gear (default the paper's Table 1 gear) at pinion torque ``torque_Nm``, transmission-error amplitude
+    ``error_um``: each cell's dimensionless parameters from ``Params.from_physical`` (Omega is proportional
+    to the speed, b to the backlash; the load Fm and Fa fixed by torque and error). Dims ("rpm",
+    "backlash_um") with the dimensionless Omega and b as coordinates, plus ``chaos`` (kind chaotic) and
+    ``double_sided`` (double-sided impact) flags; ``kwargs`` go to ``motion_map``."""
+    rpm = np.asarray(rpm, dtype=float).ravel()
+    bl = np.asarray(backlash_um, dtype=float).ravel()
+    ref = Params.from_physical(1000.0, torque_Nm, 1.0, error_um, zeta=zeta, mu=mu, gear=gear, b_n_um=b_n_um)
+    number("rpm", float(rpm.min()) if rpm.size else math.nan, 0.0, lo_open=True)
+    number("backlash_um", float(bl.min()) if bl.size else math.nan, 0.0)
+    ds = motion_map(ref, ("Omega", ref.Omega * rpm / 1000.0), ("b", ref.b * bl), **kwargs)
+    ds = ds.rename({"Omega": "rpm", "b": "backlash_um"}).assign_coords(
+        rpm=rpm, backlash_um=bl, Omega=("rpm", ref.Omega * rpm / 1000.0), b=("backlash_um", ref.b * bl))
+    ds["chaos"] = ds["kind"] == "chaotic"
+    ds["double_sided"] = ds["impact"] == "double-sided"
+    ds.attrs.update(torque_Nm=float(torque_Nm), error_um=float(error_um), b_n_um=float(b_n_um),
+                    gear=str(ref.gear), rpm_per_Omega=float(1000.0 / ref.Omega))
+    return ds
+
+
+def benchmark_map(n: int = 200, load: str = "light") -> xr.Dataset:
+    """benchmark_map(n=200, load="light") -> Dataset: the map of the issue's CLI example, Omega 0.2..2.2 x
+    zeta 0.02..0.2 on n x n cells, 500 + 200 mesh periods per cell, the exponent of the non-periodic cells
+    over BENCH_LLE_PERIODS periods from the final state (the convention of ``sweep(lle=True)``), not
+    ``state``'s 200 + 600 (``make bench``: ``map_200x200_s``)."""
+    return motion_map(paper_params(load), f"Omega:0.2:2.2:{int(n)}", f"zeta:0.02:0.2:{int(n)}",
+                      lle_transient=0, lle_periods=BENCH_LLE_PERIODS)
