@@ -65,7 +65,7 @@ class Orbit:
 
     A period-``period`` orbit of the stroboscopic map: ``points`` (period, 2) its Poincare points (X, X')
     at consecutive integer mesh phases, ``multipliers`` (2,) complex Floquet multipliers (eigenvalues of
-    ``monodromy``, largest modulus first), ``stable`` (all inside the unit circle), ``residual``
+    ``monodromy``, largest modulus first), ``stable`` (converged, all inside the unit circle), ``residual``
     max|P^n(z) - z|, ``converged`` and ``message``, ``iterations`` (engine calls), ``extremes``
     (x_min, x_max, Fk_min, Fk_max over one orbit period)."""
     params: Params
@@ -240,7 +240,7 @@ def _build(points, n, sol, steps_per_period):
                 code, msg = 5, f"{MESSAGES[5]}: period {q} (a divisor of {n})"
         conv = code == 0
         out.append(Orbit(params=p, period=n, points=pts[i], multipliers=mult,
-                         stable=bool(np.all(np.abs(mult) < 1.0)), residual=float(sol["residual"][i]),
+                         stable=bool(conv and np.all(np.abs(mult) < 1.0)), residual=float(sol["residual"][i]),
                          converged=conv, message=msg, iterations=int(sol["iterations"][i]),
                          monodromy=sol["M"][i], extremes=ext[i]))
     return out

@@ -1,0 +1,57 @@
+"""``python -m gearlib basins``: coexisting attractors and their basins over a grid of initial states
+(``gearlib.basins.basins``), optionally written to netCDF."""
+from __future__ import annotations
+
+import json
+import math
+
+from .options import add_param_options, params_from_args
+
+ORDER = 60
+
+
+def attractors_report(ds) -> dict:
+    """attractors_report(ds) -> {"attractors": [{"motion", "fraction", "points": [[X, V], ...]}, ...]}."""
+    out = []
+    for k in ds.k.values:
+        a = ds.sel(k=k)
+        pts = [[float(x), float(v)] for x, v in zip(a.points_X.values, a.points_V.values)
+               if math.isfinite(x) and math.isfinite(v)]
+        lle = float(a.lle)
+        out.append({"motion": str(a.motion.values), "fraction": float(a.fraction), "points": pts,
+                    "period": int(a.period), "lle": lle if math.isfinite(lle) else None})
+    return {"attractors": out}
+
+
+def _run(args) -> int:
+    from ..basins import basins
+
+    p = params_from_args(args)
+    ds = basins(p, args.x_range, args.v_range, args.n, transient=args.transient, periods=args.periods)
+    if args.out:
+        ds.to_netcdf(args.out)
+    rep = attractors_report(ds)
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        for a in rep["attractors"]:
+            print(f"{a['motion']:>16s}: {100 * a['fraction']:5.1f} % of the {args.n} x {args.n} initial states")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Register ``basins``."""
+    p = subparsers.add_parser("basins", help="coexisting attractors and basins over initial states",
+                              description="Integrate from every initial state of an n x n grid and group the "
+                                          "cells into attractors by their Poincare sets.")
+    add_param_options(p)
+    p.add_argument("--n", type=int, default=40, help="grid size n (n x n initial states, n >= 2; default 40)")
+    p.add_argument("--x-range", type=float, nargs=2, default=(-3.0, 3.0), metavar=("LO", "HI"),
+                   help="initial X range (default -3 3)")
+    p.add_argument("--v-range", type=float, nargs=2, default=(-3.0, 3.0), metavar=("LO", "HI"),
+                   help="initial dX/dtau range (default -3 3)")
+    p.add_argument("--transient", type=int, default=1000, help="transient mesh periods (default 1000)")
+    p.add_argument("--periods", type=int, default=200, help="recorded Poincare points (default 200)")
+    p.add_argument("--out", help="netCDF output file")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)

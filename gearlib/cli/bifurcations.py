@@ -1,0 +1,56 @@
+"""``python -m gearlib bifurcations``: the bifurcation points met by the attractor as one parameter moves
+from --start to --stop (``gearlib.bifurcations.follow``: continuation of the stable branch, location of
+each period doubling / fold to 1e-8 in the parameter, the attractor past it)."""
+from __future__ import annotations
+
+import json
+
+from .options import add_param_options, params_from_args
+
+ORDER = 50
+
+
+def bifurcations_report(path) -> dict:
+    """bifurcations_report(path) -> {"points": [{value, kind, period_before, period_after, motion_after}, ...],
+    "message", "feigenbaum"} in the order of the sweep."""
+    return {"points": [b.as_dict() for b in path.bifurcations], "param": path.name, "start": path.start,
+            "stop": path.stop, "message": path.message, "feigenbaum": path.feigenbaum()}
+
+
+def _run(args) -> int:
+    from ..bifurcations import follow
+
+    p = params_from_args(args)
+    path = follow(p, args.param, args.start, args.stop, x0=args.x0, v0=args.v0, n=args.n,
+                  max_events=args.max_events, max_period=args.max_period)
+    rep = bifurcations_report(path)
+    if args.json:
+        print(json.dumps(rep))
+    else:
+        print(f"{args.param} from {args.start} to {args.stop}: {path.message}")
+        for b in path.bifurcations:
+            print(f"  {args.param} = {b.value:.8g}  {b.kind:16s} P{b.period_before} -> {b.motion_after}")
+        if rep["feigenbaum"]:
+            print("  Feigenbaum ratios: " + ", ".join(f"{d:.4f}" for d in rep["feigenbaum"]))
+    return 0
+
+
+def register(subparsers) -> None:
+    """Register ``bifurcations``."""
+    from ..continuation import CONTINUABLE
+
+    p = subparsers.add_parser("bifurcations", help="bifurcation points along a parameter path (continuation)",
+                              description="Follow the attractor reached from (--x0, --v0) at --start as the "
+                                          "parameter moves to --stop; print each period doubling / fold "
+                                          "(located to 1e-8) with the period before and after.")
+    add_param_options(p)
+    p.add_argument("--param", required=True, help=f"parameter ({', '.join(CONTINUABLE)})")
+    p.add_argument("--start", type=float, required=True, help="first value")
+    p.add_argument("--stop", type=float, required=True, help="last value")
+    p.add_argument("--x0", type=float, default=0.0, help="initial X at --start (default 0)")
+    p.add_argument("--v0", type=float, default=0.0, help="initial dX/dtau at --start (default 0)")
+    p.add_argument("--n", type=int, default=100, help="continuation steps over the range, at least (default 100)")
+    p.add_argument("--max-events", type=int, default=16, help="stop after this many bifurcations (default 16)")
+    p.add_argument("--max-period", type=int, default=64, help="stop at a doubling beyond this period (default 64)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)

@@ -1,0 +1,62 @@
+"""``python -m gearlib map``: motion class, largest Lyapunov exponent and impact state over two parameters
+(``gearlib.maps.motion_map``), optionally written to netCDF."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ..engine import LLE_PERIODS, LLE_TRANSIENT
+from .options import add_param_options, params_from_args
+
+ORDER = 70
+
+
+def map_report(ds) -> dict:
+    """map_report(ds) -> {"x", "y", "x_values", "y_values", "motion", "lle", "impact" (x by y lists),
+    "counts"} (non-finite exponents as null)."""
+    x, y = ds.attrs["x"], ds.attrs["y"]
+    lle = [[v if math.isfinite(v) else None for v in row] for row in ds.lle.values.tolist()]
+    return {"x": x, "y": y, "x_values": ds[x].values.tolist(), "y_values": ds[y].values.tolist(),
+            "motion": ds.motion.values.tolist(), "lle": lle, "impact": ds.impact.values.tolist(),
+            "counts": {str(k): int(c) for k, c in zip(*np.unique(ds.motion.values, return_counts=True))}}
+
+
+def _run(args) -> int:
+    from ..maps import motion_map
+
+    p = params_from_args(args)
+    ds = motion_map(p, args.x, args.y, transient=args.transient, periods=args.periods,
+                    lle_transient=args.lle_transient, lle_periods=args.lle_periods)
+    if args.out:
+        ds.to_netcdf(args.out)
+    if args.json:
+        print(json.dumps(map_report(ds)))
+    else:
+        labels, counts = np.unique(ds.motion.values, return_counts=True)
+        order = np.argsort(-counts, kind="stable")
+        print(f"{ds.attrs['x']} x {ds.attrs['y']}: {ds.motion.size} cells" + (f", written to {args.out}" if args.out else ""))
+        print("  " + ", ".join(f"{labels[i]} {counts[i]}" for i in order))
+    return 0
+
+
+def register(subparsers) -> None:
+    """Register ``map``."""
+    from ..maps import MAP_FIELDS
+
+    p = subparsers.add_parser("map", help="2-D map of motion class, Lyapunov exponent and impact state",
+                              description="Classify every cell of a grid over two parameters (each "
+                                          "name:start:stop:num) from rest, as `state` does.")
+    add_param_options(p)
+    p.add_argument("--x", required=True, help=f"first axis name:start:stop:num, name in {', '.join(MAP_FIELDS)}")
+    p.add_argument("--y", required=True, help="second axis name:start:stop:num")
+    p.add_argument("--transient", type=int, default=500, help="transient mesh periods (default 500)")
+    p.add_argument("--periods", type=int, default=200, help="recorded Poincare points (default 200)")
+    p.add_argument("--lle-transient", type=int, default=LLE_TRANSIENT,
+                   help=f"Lyapunov transient periods of non-periodic cells (default {LLE_TRANSIENT}, as state)")
+    p.add_argument("--lle-periods", type=int, default=LLE_PERIODS,
+                   help=f"Lyapunov averaging periods of non-periodic cells (default {LLE_PERIODS}, as state)")
+    p.add_argument("--out", help="netCDF output file")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)
