@@ -1,0 +1,86 @@
+"""Continuation and bifurcation location: the branch is made of orbits, a located period doubling separates
+period n from period 2n in plain simulation at +-0.5 % of its value, a located fold is where the attractor
+jumps, the zeta cascade's ratios approach Feigenbaum's delta; bad input fails fast and clearly."""
+import numpy as np
+import pytest
+
+import gearlib as gl
+from gearlib.analysis import detect_period
+from gearlib.bifurcations import FEIGENBAUM_DELTA, feigenbaum, follow
+from gearlib import continuation
+from gearlib.continuation import continue_branch
+from gearlib.orbits import find_orbit
+
+BASE = gl.paper_params("light", Omega=1.0)      # Sec. 3.3: mu = 0.07, Omega = 1, b = 1, light load
+
+
+@pytest.fixture(scope="module")
+def zeta_path():
+    return follow(BASE, "zeta", 0.2, 0.05, max_period=64)
+
+
+def _period_from(value, state, periods=3000):
+    r = gl.simulate(BASE.replace(zeta=value), periods, 256, method="fast", x0=state[0], v0=state[1])
+    return detect_period(r.poincare), r.poincare
+
+
+def test_branch_solutions_are_orbits_with_their_multipliers():
+    br = continue_branch(BASE, "zeta", 0.2, 0.15, 1, n=20)
+    assert br.message.startswith("reached") and br.values[-1] == pytest.approx(0.15, abs=1e-12)
+    for i in (0, len(br) // 2, len(br) - 1):
+        o = find_orbit(BASE.replace(zeta=float(br.values[i])), 1, *br.states[i])
+        assert o.converged and np.abs(o.points[0] - br.states[i]).max() < 1e-9
+        np.testing.assert_allclose(np.sort(o.multipliers.real), np.sort(br.multipliers[i].real), atol=1e-9)
+
+
+def test_located_period_doublings_separate_n_from_2n_in_simulation(zeta_path):
+    pds = [b for b in zeta_path.bifurcations if b.kind == "period-doubling"][:3]
+    assert [(b.period_before, b.period_after) for b in pds] == [(1, 2), (2, 4), (4, 8)]
+    for b in pds:
+        assert b.bracket[1] - b.bracket[0] < 1e-6            # refined to 1e-6 in the parameter (measured ~3e-9)
+        assert abs(abs(b.multipliers[0]) - 1) < 1e-4
+        above, _ = _period_from(b.value * 1.005, b.state)    # zeta decreases along the path: above = before
+        below, _ = _period_from(b.value * 0.995, b.state + 1e-3)
+        assert (above, below) == (b.period_before, b.period_after), (b.value, above, below)
+
+
+def test_located_fold_is_where_the_attractor_jumps(zeta_path):
+    fold = next(b for b in zeta_path.bifurcations if b.kind == "fold" and b.value < 0.1)
+    assert 0.08 < fold.value < 0.095 and abs(fold.multipliers[0] - 1) < 1e-2
+    _, before = _period_from(fold.value * 1.005, fold.state)
+    _, after = _period_from(fold.value * 0.995, fold.state)
+    d_before = np.abs(before - fold.state).min(axis=0).max()   # still near the fold orbit
+    d_after = np.abs(after - fold.state).min(axis=0).max()     # jumped to the other P2 branch
+    assert d_before < 0.05 < 0.2 < d_after, (d_before, d_after)
+
+
+def test_feigenbaum_ratio_of_the_zeta_cascade(zeta_path):
+    d = zeta_path.feigenbaum()
+    assert len(d) >= 4
+    assert abs(d[-1] - FEIGENBAUM_DELTA) / FEIGENBAUM_DELTA < 0.02, d   # measured 4.688 (+0.4 %)
+    assert feigenbaum([0.0, 1.0, 1.25]) == [4.0]
+
+
+def test_events_are_ordered_along_the_sweep(zeta_path):
+    v = [b.value for b in zeta_path.bifurcations]
+    assert v == sorted(v, reverse=True)
+    assert zeta_path.bifurcations[0].value == pytest.approx(0.17016, abs=1e-4)
+
+
+def test_test_functions_vanish_at_the_crossings():
+    tf = continuation.test_functions(np.array([np.diag([-1.0, 0.5]), np.diag([1.0, 0.3]), [[0.0, -0.5], [0.5, 0.0]]]))
+    assert tf["period-doubling"][0] == pytest.approx(0, abs=1e-15) and tf["fold"][1] == pytest.approx(0, abs=1e-15)
+    assert np.isnan(tf["neimark-sacker"][0]) and tf["neimark-sacker"][2] == pytest.approx(0.25 - 1)
+
+
+def test_bad_input_fails_fast():
+    with pytest.raises(ValueError, match="start"):
+        continue_branch(BASE, "zeta", 0.1, 0.1, 1)
+    with pytest.raises(ValueError, match="name='mu'.*allowed: Omega"):
+        continue_branch(BASE, "mu", 0.1, 0.2, 1)
+    with pytest.raises(ValueError, match="period"):
+        continue_branch(BASE, "zeta", 0.2, 0.1, 0)
+    with pytest.raises(ValueError, match="start"):
+        follow(BASE, "zeta", 0.1, 0.1)
+    empty = continue_branch(gl.paper_params("light", Omega=1.2), "Omega", 1.2, 1.3, 3)   # no P3 there
+    assert len(empty) == 0 and "no period-3 orbit" in empty.message

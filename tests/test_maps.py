@@ -1,0 +1,66 @@
+"""2-D maps: a map cell equals ``state`` at that cell's parameters started the same way (label, impact,
+exponent); the vectorised period criterion equals ``analysis.detect_period``; the operating map's cells
+are ``Params.from_physical`` of their speed and backlash; bad axes are clear errors."""
+import numpy as np
+import pytest
+
+import gearlib as gl
+from gearlib import engine
+from gearlib.analysis import detect_period
+from gearlib.cli.state import state_report
+from gearlib.maps import axis, motion_map, operating_map, strict_periods
+
+
+def test_map_cells_equal_state():
+    p = gl.paper_params("light")
+    ds = motion_map(p, ("Omega", [0.3, 0.83, 1.2, 1.5]), ("zeta", [0.05, 0.07]), x0=0.1, v0=-0.2)
+    kinds = set()
+    for om in ds.Omega.values:
+        for ze in ds.zeta.values:
+            c = ds.sel(Omega=om, zeta=ze)
+            rep = state_report(p.replace(Omega=float(om), zeta=float(ze)), x0=0.1, v0=-0.2)
+            assert rep["motion"] == str(c.motion.values) and rep["impact"] == str(c.impact.values)
+            assert rep["x_min"] == float(c.x_min) and rep["Fk_max"] == float(c.Fk_max)
+            if c.kind == "periodic":      # Floquet exponent of the orbit vs Benettin's estimate
+                assert abs(rep["lle"] - float(c.lle)) < 2e-3, (om, ze, rep["lle"], float(c.lle))
+            else:                         # the same computation: bit-identical
+                assert rep["lle"] == float(c.lle)
+            kinds.add(str(c.kind.values))
+    assert {"periodic", "chaotic"} <= kinds
+
+
+def test_strict_periods_equal_detect_period():
+    p = gl.paper_params("light")
+    pts = engine.Points.of(p, Omega=np.linspace(0.3, 2.0, 60))
+    r = engine.run_batch(pts, 0.0, 0.0, transient=300, periods=130)
+    X, V = r["poincare_X"], r["poincare_V"]
+    X[0, 5] = np.nan
+    ref = [detect_period(np.column_stack([X[i], V[i]])) or 0 for i in range(len(X))]
+    got = strict_periods(X, V)
+    assert got.tolist() == ref and len(set(ref)) > 3
+
+
+def test_operating_map_cells_are_from_physical():
+    ds = operating_map([20000.0, 40000.0], [10.0, 20.0, 30.0], 70.0, transient=50, periods=20, lle_periods=20)
+    q = gl.Params.from_physical(40000.0, 70.0, 30.0)
+    c = ds.sel(rpm=40000.0, backlash_um=30.0)
+    assert float(c.Omega) == pytest.approx(q.Omega, rel=1e-12) and float(c.b) == pytest.approx(q.b, rel=1e-12)
+    assert ds.attrs["Fm"] == pytest.approx(q.Fm) and ds.chaos.dtype == bool and ds.double_sided.shape == (2, 3)
+
+
+@pytest.mark.parametrize("x, y, match", [
+    ("Omega:0.2:0.2:10", "zeta:0.02:0.2:10", "start != stop"),
+    ("Omega:0.2:2.2:1", "zeta:0.02:0.2:10", "Omega num"),
+    ("mu:0.0:0.1:10", "zeta:0.02:0.2:10", "name='mu'"),
+    ("Omega:0.2:2.2:10", "Omega:0.3:2.2:10", "must differ"),
+    ("Omega:0.2:2.2", "zeta:0.02:0.2:10", "name:start:stop:num"),
+    ("zeta:-1:0.2:10", "Omega:0.2:2.2:10", "zeta start"),
+])
+def test_bad_axes(x, y, match):
+    with pytest.raises(ValueError, match=match):
+        motion_map(gl.paper_params("light"), x, y)
+
+
+def test_axis_parses():
+    name, v = axis("b:0.1:0.7:7")
+    assert name == "b" and np.allclose(v, np.linspace(0.1, 0.7, 7))
