@@ -44,8 +44,10 @@ AFTER_RECORD = 256
 AFTER_ROUNDS = 4
 #: Solutions continued past a branch's first event (drawn dashed where unstable).
 BEYOND = 20
-#: Orbit points k and k + n/2 closer than this fraction of the orbit's spread: collapsed onto period n/2.
-COLLAPSE_RTOL = 0.05
+#: Orbit points k and k + n/2 closer than this fraction of the orbit's spread at a located turn: collapsed onto
+#: period n/2 (at the vertex the split shrinks as the square root of the parameter bracket, ~1e-4; at a fold
+#: it stays finite).
+COLLAPSE_RTOL = 2e-3
 
 
 @dataclass(frozen=True)

@@ -33,15 +33,19 @@ def _period_color(n):
     return _PERIOD_COLORS[int(np.log2(n)) % 10] if n & (n - 1) == 0 else _PERIOD_COLORS[(n + 4) % 10]
 
 
-def branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figsize=(6.4, 3.8), title=None):
-    """branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figsize=(6.4, 3.8), title=None)
-    -> Figure
+def branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figsize=(6.4, 3.8), title=None,
+                  unstable_reach=0.05):
+    """branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figsize=(6.4, 3.8), title=None,
+    unstable_reach=0.05) -> Figure
 
     The brute-force bifurcation diagram of a sweep (``plots.bifurcation``, grey dots) with the continued
     branches over it: the X of each Poincare point of each orbit against the parameter, solid where the
-    orbit is stable, dashed where not, one colour per period; located bifurcation points as circles."""
+    orbit is stable, dashed where not (up to ``unstable_reach`` of the axis range from the stable part),
+    one colour per period; located bifurcation points as circles."""
     fig = plots.bifurcation(sweep_ds, param=param, ax=ax, figsize=figsize, markersize=0.5)
     ax = fig.axes[0] if ax is None else ax
+    lo, hi = ax.get_xlim()
+    reach = unstable_reach * abs(hi - lo)
     with plots.style():
         for line in ax.lines:
             line.set_color("#b0b0b0")
@@ -52,7 +56,11 @@ def branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figs
                 continue
             c = _period_color(br.period)
             st = br.stable
-            uns = ~st
+            if st.any():   # unstable solutions within ``reach`` (in the parameter) of a stable one
+                near = np.abs(br.values[:, None] - br.values[st][None, :]).min(axis=1) <= reach
+            else:
+                near = np.zeros(len(br), bool)
+            uns = ~st & near
             uns_ext = uns | np.r_[uns[1:], False] | np.r_[False, uns[:-1]]   # joined to stable neighbours
             for k in range(br.period):
                 y = br.points[:, k, 0]
@@ -65,29 +73,35 @@ def branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figs
         handles += [Line2D([], [], color="k", ls="--", label="unstable"),
                     Line2D([], [], ls="none", marker="o", mfc="none", mec="k", label="bifurcation")]
         ax.legend(handles=handles, loc="best", ncol=2, fontsize=7)
+        ax.set_xlim(lo, hi)
         if title:
             ax.set_title(title, loc="left")
     return fig
 
 
 def multipliers(branches, ax=None, figsize=(6.4, 3.0), title=None):
-    """multipliers(branches, ax=None, figsize=(6.4, 3.0), title=None) -> Figure: the real multiplier of
-    largest modulus (|lambda| with its sign for a complex pair: never outside the circle here) of every
-    branch against the parameter, with the lines +1 and -1 where it leaves the unit circle."""
+    """multipliers(branches, ax=None, figsize=(6.4, 3.0), title=None) -> Figure: the two Floquet multipliers
+    of every branch against the parameter (real: both; a complex pair: its real part, where the two real
+    ones meet), with the lines +1 and -1 where a real one leaves the unit circle (a complex pair never
+    does here: its modulus is sqrt(det M) < 1)."""
     with plots.style():
         fig = plots.new_figure(figsize=figsize) if ax is None else ax.figure
         ax = fig.add_subplot() if ax is None else ax
         for br in branches:
             if len(br) < 2:
                 continue
-            m = br.multipliers[:, 0]
-            y = np.where(np.abs(m.imag) > 1e-12, np.abs(m), m.real)
-            ax.plot(br.values, y, color=_period_color(br.period), lw=0.9, label=f"P{br.period}")
+            m = br.multipliers
+            pair = np.abs(m[:, 0].imag) > 1e-12
+            lo = np.where(pair, m[:, 0].real, m.real.min(axis=1))
+            hi = np.where(pair, m[:, 0].real, m.real.max(axis=1))
+            c = _period_color(br.period)
+            ax.plot(br.values, lo, color=c, lw=0.9, label=f"P{br.period}")
+            ax.plot(br.values, hi, color=c, lw=0.9)
         for v in (1, -1):
             ax.axhline(v, color="#7f7f7f", lw=0.6, ls=":")
         ax.set_ylim(-1.6, 1.6)
         ax.set_xlabel(_sym(branches[0].name) if branches else "parameter")
-        ax.set_ylabel("leading multiplier")
+        ax.set_ylabel("Floquet multipliers (real part)")
         h, lab = ax.get_legend_handles_labels()
         uniq = dict(zip(lab, h))
         ax.legend(uniq.values(), uniq.keys(), ncol=4, fontsize=7, loc="lower left")
