@@ -191,10 +191,10 @@ def continue_branch(params: Params, name: str, start: float, stop: float, period
     (``orbits.find_orbit`` from (x0, v0), or from simulation when both are None) by pseudo-arclength
     continuation towards ``stop``, with steps (arclength in (X, X', lambda/range)) of at most 1/n, the first
     ``ds0`` (small next to a bifurcation point, where another branch is near), halved when the corrector
-    fails or lands farther than half a step from its predictor, grown by 1.5 after each accepted step. Ends at ``stop``, when the branch turns back beyond ``start``,
-    leaves the allowed range of the parameter, after ``max_points`` solutions, ``beyond`` solutions past the
-    first event (``Branch.events``; None: no such limit), or when the corrector fails at the smallest step;
-    ``Branch.message`` says which. No orbit at ``start``: an empty branch whose
+    fails or lands farther than half a step from its predictor, grown by 1.5 after each accepted step.
+    Ends at ``stop``, when the branch turns back beyond ``start``, leaves the allowed range of the
+    parameter, after ``max_points`` solutions, ``beyond`` solutions past the first event (``Branch.events``;
+    None: no such limit), or when the corrector fails at the smallest step; ``Branch.message`` says which. No orbit at ``start``: an empty branch whose
     message is Newton's."""
     choice("name", name, CONTINUABLE, "continuation parameter")
     start = number("start", start, *FLOAT_FIELDS[name][:2])

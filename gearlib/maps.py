@@ -150,7 +150,8 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     impact = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "n/a")
     dims = (xn, yn)
     shape = (xv.size, yv.size)
-    ds = xr.Dataset({"motion": (dims, motion.reshape(shape).astype(str)), "kind": (dims, kind.reshape(shape).astype(str)),
+    ds = xr.Dataset({"motion": (dims, motion.reshape(shape).astype(str)),
+                     "kind": (dims, kind.reshape(shape).astype(str)),
                      "period": (dims, period.reshape(shape)), "lle": (dims, lle.reshape(shape)),
                      "impact": (dims, impact.reshape(shape).astype(str)),
                      "x_min": (dims, ext[:, 0].reshape(shape)), "x_max": (dims, ext[:, 1].reshape(shape)),

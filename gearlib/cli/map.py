@@ -36,7 +36,8 @@ def _run(args) -> int:
     else:
         labels, counts = np.unique(ds.motion.values, return_counts=True)
         order = np.argsort(-counts, kind="stable")
-        print(f"{ds.attrs['x']} x {ds.attrs['y']}: {ds.motion.size} cells" + (f", written to {args.out}" if args.out else ""))
+        where = f", written to {args.out}" if args.out else ""
+        print(f"{ds.attrs['x']} x {ds.attrs['y']}: {ds.motion.size} cells{where}")
         print("  " + ", ".join(f"{labels[i]} {counts[i]}" for i in order))
     return 0
 
