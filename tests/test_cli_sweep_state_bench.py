@@ -12,6 +12,8 @@ import gearlib as gl
 from gearlib import bench
 from gearlib.analysis import classify
 
+pytestmark = pytest.mark.filterwarnings("ignore::gearlib.sweeps.ShortRecordWarning")
+
 
 def _cli(*args):
     return subprocess.run([sys.executable, "-m", "gearlib", *args], capture_output=True, text=True, timeout=300)
@@ -72,7 +74,8 @@ def test_sweep_on_dask_client_equals_local():
     p = gl.paper_params("light")
     local = gl.sweep(p, "Omega", values, transient=40, periods=8, progress=False)
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as c:
-        remote = gl.sweep(p, "Omega", values, transient=40, periods=8, client=c)
-    assert remote.attrs["dask_chunks"] >= 2
-    for v in ("poincare_X", "poincare_V", "x_min", "x_max", "status"):
+        remote = gl.sweep(p, "Omega", values, transient=40, periods=8, scheduler=c, chunk=3)  # 4 chunks
+        with pytest.raises(ValueError, match="client= was renamed, use scheduler="):
+            gl.sweep(p, "Omega", values, client=c)
+    for v in ("poincare_X", "poincare_V", "x_min", "x_max", "status", "impact", "final_X"):
         assert np.array_equal(local[v].values, remote[v].values), v

@@ -7,6 +7,8 @@ import xarray as xr
 import gearlib as gl
 from gearlib import analysis, sweeps
 
+pytestmark = pytest.mark.filterwarnings("ignore::gearlib.sweeps.ShortRecordWarning")
+
 LIGHT = gl.paper_params("light")
 KW = dict(transient=40, periods=6, progress=False)
 VARS = ("poincare_X", "poincare_V", "x_min", "x_max", "Fk_min", "Fk_max", "status", "impact", "final_X", "final_V")

@@ -1,4 +1,6 @@
-"""Options shared by the subcommands: the load case, the model parameters and the model readings.
+"""Options shared by the subcommands: the load case, the model parameters and the model readings; the
+options of long runs (``--out``, ``--force``, ``--store``, ``--scheduler``, ``--chunk``, ``--quiet``) and
+``run_long``, the frame every long-running subcommand runs in.
 
 Every parameter option defaults to ``paper_params(--load)`` (the value is filled in after parsing, so
 ``--load heavy`` changes the defaults of Fm and Fa); ``--help`` shows those defaults and the allowed ranges
@@ -6,13 +8,16 @@ Every parameter option defaults to ``paper_params(--load)`` (the value is filled
 """
 from __future__ import annotations
 
+import os
+import sys
+
 from ..model import DAMPING_MODELS, FLOAT_FIELDS, PAPER_LOADS, paper_params
 from ..friction import FRICTION_MODELS
 from ..stiffness import STIFFNESS_MODELS
 from ..validate import interval
 
 __all__ = ["PARAM_HELP", "MODEL_OPTIONS", "add_load_option", "add_param_options", "params_from_args",
-           "changed_fields"]
+           "changed_fields", "add_run_options", "run_long"]
 
 #: Parameter options and their meaning (the fields of ``Params`` a user sets from the command line).
 PARAM_HELP = {
@@ -64,3 +69,91 @@ def changed_fields(args) -> dict:
 def params_from_args(args):
     """paper_params(args.load) with every given option applied (validated: ValueError names the field)."""
     return paper_params(args.load, **changed_fields(args))
+
+
+# ----------------------------------------------------------------------------- long runs
+def add_run_options(p, what="results"):
+    """Add --out, --force, --store, --scheduler, --chunk and --quiet (the options ``run_long`` reads)."""
+    p.add_argument("--out", metavar="PATH", help=f"netCDF file for the {what} (written to a temporary file "
+                   "beside it and renamed into place when complete)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing complete --out")
+    p.add_argument("--store", metavar="PATH",
+                   help="checkpoint store (a zarr directory): every finished chunk is kept there, and the "
+                        "same command run again resumes, computing only the missing chunks")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="Dask scheduler address (tcp://host:8786): run the chunks on its workers (default: "
+                        "this machine, all cores)")
+    p.add_argument("--chunk", type=int, metavar="N",
+                   help="points per chunk (default: sized for about 0.5 s a chunk; a new --store keeps its own)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _exit_code(code):
+    """Flush and, when an abandoned chunk still runs in the kernel thread, leave at once (os._exit)."""
+    from .. import executor
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    if code != 0 and executor.kernel_busy():
+        os._exit(code)
+    return code
+
+
+def run_long(args, compute, report) -> int:
+    """run_long(args, compute, report) -> exit code
+
+    The frame of a long run of the CLI: check --out (missing directory, a directory, no permission, an
+    existing complete file without --force) and the --store path before computing, hold the lock of
+    --out for the whole run, ``ds = compute()``, write --out atomically, ``report(ds)``. On SIGINT /
+    SIGTERM (``executor.Interrupted``): with --store the finished chunks are in the store; without, the
+    finished points are written to --out with ``complete = 0``; one line says how to resume, exit code
+    128 + signal (130 for Ctrl-C). A second Ctrl-C stops at once (exit 130)."""
+    from .. import executor, files, store
+
+    out = files.check_directory(args.out, "--out") if args.out else None
+    if args.store:
+        store.check_path(args.store, "--store")
+    lock = files.lock(out, "--out").acquire() if out else None
+    code = None
+    try:
+        if out:
+            files.check_output(out, force=args.force)
+        try:
+            ds = compute()
+        except executor.Interrupted as exc:
+            code = 128 + exc.signum
+            r = exc.result
+            if args.store:
+                msg = f"{exc}; they are in the store {args.store}: run the same command again to resume"
+            elif out and r is not None and r.points_done > 0 and exc.dataset is not None:
+                try:
+                    files.write_netcdf(exc.dataset, out)
+                    msg = (f"{exc}; they are written to {args.out} (complete = 0); add --store PATH to make "
+                           f"the run resumable")
+                except KeyboardInterrupt:
+                    msg = f"{exc}; interrupted again while writing {args.out}, which was left as it was"
+            else:
+                msg = f"{exc}; nothing written{'' if out else ' (no --out)'}; add --store PATH to make the " \
+                      f"run resumable"
+            print(msg, file=sys.stderr)
+            return code
+        except KeyboardInterrupt:
+            code = 130
+            print("interrupted", file=sys.stderr)
+            return code
+        if out:
+            try:
+                files.write_netcdf(ds, out)
+            except KeyboardInterrupt:
+                code = 130
+                print(f"interrupted while writing {args.out}, which was left as it was"
+                      f"{'; the store keeps every chunk: run the same command again' if args.store else ''}",
+                      file=sys.stderr)
+                return code
+        code = report(ds)
+        return code
+    finally:
+        if lock is not None:
+            lock.release()
+        if code:
+            _exit_code(code)

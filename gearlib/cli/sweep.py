@@ -1,33 +1,65 @@
-"""``python -m gearlib sweep``: a one-parameter sweep (bifurcation data) written to netCDF."""
+"""``python -m gearlib sweep``: a one-parameter sweep (bifurcation data) written to netCDF.
+
+A long run (``docs/runs.md``): ``--store PATH`` keeps every finished chunk and the same command resumes;
+``--scheduler ADDRESS`` runs the chunks on Dask workers; Ctrl-C stops within ~1 s, keeps the finished work
+and exits 130 with one line saying how to resume. The output path is checked before anything is computed.
+The progress bar goes to stderr; stdout carries only the JSON summary."""
 from __future__ import annotations
 
 import json
+import sys
+import warnings
 
 import numpy as np
 
 from ..engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT
-from ..sweeps import KEEP_MODES, SWEEPABLE, sweep
+from ..sweeps import KEEP_MODES, SWEEPABLE, ShortRecordWarning, short_record_message, sweep
 from . import CLIError
-from .options import add_param_options, params_from_args
+from .options import add_param_options, add_run_options, params_from_args, run_long
 
 ORDER = 30
+
+
+def impact_counts(da) -> dict:
+    """{impact state: count} of a (possibly lazy) impact DataArray, one block at a time."""
+    counts = {}
+    data = da.data
+    blocks = [data] if isinstance(data, np.ndarray) else \
+        (data.blocks[i].compute() for i in np.ndindex(*data.numblocks))
+    for blk in blocks:
+        vals, cnt = np.unique(np.asarray(blk), return_counts=True)
+        for v, c in zip(vals, cnt):
+            counts[str(v)] = counts.get(str(v), 0) + int(c)
+    return dict(sorted(counts.items()))
 
 
 def _run(args) -> int:
     if args.num < 1:
         raise CLIError(f"--num={args.num} is out of range, allowed: an integer >= 1")
+    if args.chunk is not None and args.chunk < 1:
+        raise CLIError(f"--chunk={args.chunk} is out of range, allowed: an integer >= 1")
     p = params_from_args(args)
     values = np.linspace(args.start, args.stop, args.num)
-    ds = sweep(p, args.param, values, transient=args.transient, periods=args.periods,
-               steps_per_period=args.steps, start=args.init, keep=args.keep, lle=args.lle,
-               progress=False if args.quiet else None)
-    if args.out:
-        ds.to_netcdf(args.out)
-    counts = {k: int((ds.impact.values == k).sum()) for k in np.unique(ds.impact.values)}
-    summary = {"param": args.param, "num": int(args.num), "elapsed_s": ds.attrs["elapsed_s"],
-               "diverged": int((ds.status.values != 0).sum()), "impact_counts": counts, "out": args.out}
-    print(json.dumps(summary))
-    return 0
+    msg = short_record_message(args.periods)
+    if msg:
+        print(f"warning: --{msg}", file=sys.stderr)
+
+    def compute():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ShortRecordWarning)  # printed above, once, as one line
+            return sweep(p, args.param, values, transient=args.transient, periods=args.periods,
+                         steps_per_period=args.steps, start=args.init, keep=args.keep, lle=args.lle,
+                         progress=False if args.quiet else None, store=args.store, scheduler=args.scheduler,
+                         chunk=args.chunk)
+
+    def report(ds):
+        summary = {"param": args.param, "num": int(args.num), "elapsed_s": ds.attrs["elapsed_s"],
+                   "diverged": int((ds.status != 0).sum()), "impact_counts": impact_counts(ds.impact),
+                   "out": args.out, "store": args.store}
+        print(json.dumps(summary))
+        return 0
+
+    return run_long(args, compute, report)
 
 
 def register(subparsers) -> None:
@@ -35,22 +67,24 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("sweep", help="one-parameter sweep (bifurcation data) to netCDF",
                               description="Sweep one parameter with the fast kernel and write the xarray "
                                           "Dataset (Poincare points, extremes, impact, status) to netCDF. "
-                                          "The other parameters default to paper_params(--load).")
+                                          "The other parameters default to paper_params(--load). Long runs: "
+                                          "--store keeps finished chunks (run again to resume), Ctrl-C keeps "
+                                          "the finished work, --scheduler spreads chunks over Dask workers.")
     add_param_options(p)
     p.add_argument("--param", required=True, help=f"parameter to sweep ({', '.join(SWEEPABLE)})")
     p.add_argument("--start", type=float, required=True, help="first value")
     p.add_argument("--stop", type=float, required=True, help="last value")
     p.add_argument("--num", type=int, default=1000, help="number of values (default 1000)")
     p.add_argument("--transient", type=int, default=TRANSIENT, help=f"transient mesh periods (default {TRANSIENT})")
-    p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS})")
+    p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS}; "
+                   "below 128 = 2 x the longest period the classifier looks for, labels are unreliable)")
     p.add_argument("--record", type=int, help="renamed: use --periods")
     p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
                    help=f"RK4 steps per mesh period (default {STEPS_PER_PERIOD})")
     p.add_argument("--init", choices=START_MODES, default="zero", help="initial state of each point (default zero)")
     p.add_argument("--keep", choices=KEEP_MODES, default="poincare", help="what to keep (default poincare)")
     p.add_argument("--lle", action="store_true", help="also compute the largest Lyapunov exponent per point")
-    p.add_argument("--out", help="netCDF output file")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_run_options(p, "sweep")
     p.set_defaults(func=_checked)
 
 

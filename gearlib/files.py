@@ -1,0 +1,246 @@
+"""Files gearlib writes: atomic replacement, output-path checks before any computation, one writer per file.
+
+* ``atomic_path(target)``: a temporary path beside the target (same directory, so the same file system);
+  when the block succeeds the file is flushed to disk and renamed over the target with ``os.replace``
+  (atomic on POSIX), when it fails or is interrupted (KeyboardInterrupt included) the temporary file is
+  removed. A kill at any moment leaves either the old file or the new one, never a half-written target.
+  ``write_netcdf``, ``write_bytes`` and ``write_text`` go through it.
+* ``check_output(path, force=False)``: the checks a long run makes before it computes anything: the
+  directory exists and is a directory, the target is not a directory, a file can be created there, and an
+  existing complete file (or a file gearlib did not write) is not replaced without ``force``. A partial
+  result of an interrupted run (netCDF attribute ``complete = 0``) may be replaced. Every failure is an
+  ``OutputError`` (a ``ValueError``) with one line naming the path; the CLI prints it and exits 2.
+* ``lock(path)``: an exclusive advisory lock (``fcntl.flock``) on a lock file beside the target, held for a
+  whole run, so two runs writing one file (or using one store) are refused at the start instead of both
+  "succeeding". The lock dies with its process (also on SIGKILL); the lock file is removed on release.
+"""
+from __future__ import annotations
+
+import contextlib
+import errno
+import fcntl
+import os
+import socket
+import tempfile
+import uuid
+from pathlib import Path
+
+__all__ = ["OutputError", "atomic_path", "write_bytes", "write_text", "write_netcdf", "check_output",
+           "check_directory", "output_state", "lock", "Lock", "TMP_TAG", "LOCK_TAG"]
+
+#: Name parts of the temporary and lock files beside a target ``f.nc``: ``.f.nc.gearlib-tmp-<pid>-<hex>``
+#: and ``.f.nc.gearlib-lock``.
+TMP_TAG = ".gearlib-tmp-"
+LOCK_TAG = ".gearlib-lock"
+
+
+class OutputError(ValueError):
+    """A path gearlib cannot write (one line naming the path)."""
+
+
+def _tmp_name(target: Path) -> Path:
+    return target.with_name(f".{target.name}{TMP_TAG}{os.getpid()}-{uuid.uuid4().hex[:8]}")
+
+
+def _fsync_dir(d: Path) -> None:
+    try:
+        fd = os.open(d, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def atomic_path(target):
+    """atomic_path(target) -> context manager yielding a temporary Path beside ``target``
+
+    Write the new content to the yielded path; on success it is fsynced and renamed over ``target``
+    (``os.replace``); on any exception, KeyboardInterrupt included, it is removed and the old target is
+    untouched."""
+    target = Path(target)
+    tmp = _tmp_name(target)
+    try:
+        yield tmp
+        if tmp.is_file():
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+        os.replace(tmp, target)
+        _fsync_dir(target.parent)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def write_bytes(path, data: bytes) -> Path:
+    """write_bytes(path, data) -> Path: ``data`` written atomically (``atomic_path``)."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            f.write(data)
+    return path
+
+
+def write_text(path, text: str, encoding: str = "utf-8") -> Path:
+    """write_text(path, text, encoding="utf-8") -> Path: ``text`` written atomically."""
+    return write_bytes(path, text.encode(encoding))
+
+
+def write_netcdf(ds, path, **kwargs) -> Path:
+    """write_netcdf(ds, path, **to_netcdf_kwargs) -> Path
+
+    ``ds.to_netcdf`` into a temporary file beside ``path``, renamed into place when complete. Lazy (dask)
+    variables are computed chunk by chunk in this thread (the synchronous scheduler: bounded memory, and a
+    KeyboardInterrupt stops the write at once instead of leaving worker threads holding xarray's file lock).
+    An interrupted or failed write removes the temporary file and leaves the old ``path`` as it was."""
+    import dask
+
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        with dask.config.set(scheduler="synchronous"):
+            ds.to_netcdf(tmp, **kwargs)
+    return path
+
+
+def output_state(path) -> str:
+    """output_state(path) -> "missing", "partial" (a gearlib netCDF with ``complete = 0``), "complete" (a
+    gearlib netCDF with ``complete = 1``) or "foreign" (anything else: another file, unreadable)."""
+    path = Path(path)
+    if not path.exists():
+        return "missing"
+    if not path.is_file():
+        return "foreign"
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(path, "r") as nc:
+            names = nc.ncattrs()
+            if "gearlib_version" not in names or "complete" not in names:
+                return "foreign"
+            return "partial" if int(nc.getncattr("complete")) == 0 else "complete"
+    except Exception:  # not netCDF/HDF5, truncated, unreadable
+        return "foreign"
+
+
+def check_directory(path, option="--out") -> Path:
+    """check_directory(path, option="--out") -> the absolute Path, after checking that its directory exists,
+    is a directory and that a file can be created in it (OutputError otherwise, one line naming the path)."""
+    if path is None or str(path).strip() == "":
+        raise OutputError(f"{option}={path!r} is empty, allowed: a file path")
+    p = Path(os.path.abspath(os.path.expanduser(str(path))))
+    parent = p.parent
+    if not parent.exists():
+        raise OutputError(f"{option} {path}: directory {parent} does not exist")
+    if not parent.is_dir():
+        raise OutputError(f"{option} {path}: {parent} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".gearlib-probe-", dir=parent)
+    except OSError as exc:
+        why = "permission denied" if exc.errno in (errno.EACCES, errno.EPERM) else \
+            ("read-only file system" if exc.errno == errno.EROFS else exc.strerror or str(exc))
+        raise OutputError(f"{option} {path}: cannot create a file in {parent} ({why})") from None
+    os.close(fd)
+    os.unlink(probe)
+    return p
+
+
+def check_output(path, *, force: bool = False, option: str = "--out") -> Path:
+    """check_output(path, *, force=False, option="--out") -> the absolute Path
+
+    Everything that would make writing ``path`` fail, checked before a run computes anything: the directory
+    (``check_directory``), ``path`` itself a directory, and an existing file that is a complete gearlib
+    result or not a gearlib result at all (replaced only with ``force``; a partial result, ``complete =
+    0``, is replaced). OutputError (one line naming the path) otherwise."""
+    p = check_directory(path, option)
+    if p.is_dir():
+        raise OutputError(f"{option} {path}: is a directory, allowed: a file path")
+    if p.exists() and not force:
+        state = output_state(p)
+        if state == "complete":
+            raise OutputError(f"{option} {path}: exists (a complete gearlib result); use --force to overwrite it")
+        if state == "foreign":
+            raise OutputError(f"{option} {path}: exists and is not a gearlib result; use --force to overwrite it")
+    return p
+
+
+class Lock:
+    """Lock(path, what="--out")  (use ``lock(path)``)
+
+    An exclusive ``flock`` on the file ``.<name>.gearlib-lock`` beside ``path``; ``acquire`` raises
+    OutputError naming the holder when another process has it. On acquiring, leftover temporary files
+    of ``path`` from killed runs (``atomic_path``) are removed."""
+
+    def __init__(self, path, what="--out"):
+        self.path = Path(os.path.abspath(str(path)))
+        self.lockfile = self.path.with_name(f".{self.path.name}{LOCK_TAG}")
+        self.what = what
+        self.fd = None
+
+    def acquire(self):
+        while True:
+            try:
+                fd = os.open(self.lockfile, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as exc:
+                raise OutputError(f"{self.what} {self.path}: cannot create its lock file {self.lockfile} "
+                                  f"({exc.strerror})") from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                holder = ""
+                with contextlib.suppress(OSError):
+                    holder = os.pread(fd, 200, 0).decode(errors="replace").strip()
+                os.close(fd)
+                raise OutputError(f"{self.what} {self.path}: in use by another gearlib run"
+                                  f"{' (' + holder + ')' if holder else ''}; wait for it or use another path") \
+                    from None
+            try:  # the file we locked must still be the one at the path (a releaser may have removed it)
+                same = os.path.samestat(os.fstat(fd), os.stat(self.lockfile))
+            except FileNotFoundError:
+                same = False
+            if not same:
+                os.close(fd)
+                continue
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}".encode(), 0)
+            self.fd = fd
+            self._clean_stale()
+            return self
+
+    def _clean_stale(self):
+        prefix = f".{self.path.name}{TMP_TAG}"
+        with contextlib.suppress(OSError):
+            for f in self.path.parent.iterdir():
+                if f.name.startswith(prefix):
+                    with contextlib.suppress(OSError):
+                        if f.is_dir():
+                            import shutil
+                            shutil.rmtree(f)
+                        else:
+                            f.unlink()
+
+    def release(self):
+        if self.fd is None:
+            return
+        with contextlib.suppress(OSError):
+            os.unlink(self.lockfile)
+        os.close(self.fd)
+        self.fd = None
+
+    def __enter__(self):
+        return self.acquire()
+
+    def __exit__(self, *exc):
+        self.release()
+
+
+def lock(path, what="--out") -> Lock:
+    """lock(path, what="--out") -> Lock (a context manager): one gearlib run at a time writes ``path``."""
+    return Lock(path, what)
