@@ -79,7 +79,8 @@ class RunResult:
     """The outcome of ``run``: ``data`` {output: array (P, ...)} (numpy, or dask arrays over the store with
     ``store=``), ``done`` sorted finished chunks, ``complete``, ``chunk`` (points per chunk), ``n_points``,
     ``elapsed_s`` (this call's wall time), ``chunks_computed`` / ``chunks_resumed`` (by this call / found in
-    the store), ``store`` (the open ``store.Store`` or None), ``chunk_seconds`` {chunk: compute time}."""
+    the store), ``chunks_written_by_workers`` (stored by the Dask worker that computed them), ``store``
+    (the open ``store.Store`` or None), ``chunk_seconds`` {chunk: compute time}."""
     data: dict
     done: list
     n_points: int
@@ -88,6 +89,7 @@ class RunResult:
     elapsed_s: float
     chunks_computed: int = 0
     chunks_resumed: int = 0
+    chunks_written_by_workers: int = 0
     store: object = None
     chunk_seconds: dict = field(default_factory=dict)
 
@@ -276,11 +278,27 @@ def _check_workers(client, timeout=30):
     return max(1, len(ws)), max(1, sum(int(w.get("nthreads", 1)) for w in ws.values()))
 
 
+def _share_cores():
+    """On a Dask worker running k tasks at once (its nthreads), each task's kernels use 1/k of the numba
+    threads (numba's count is per thread), so a worker never runs more kernel threads than cores."""
+    import numba
+
+    try:
+        from distributed import get_worker
+        k = max(1, int(get_worker().state.nthreads))
+    except Exception:  # not on a worker (e.g. a test calling this directly)
+        return
+    n = max(1, numba.config.NUMBA_NUM_THREADS // k)
+    if numba.get_num_threads() != n:
+        numba.set_num_threads(n)
+
+
 def _remote_call(func, points, state, kwargs, carry, store_ref, k, numerics):
     """Run one chunk on a Dask worker (and write it to the store when the store path is visible here)."""
     mine = _store.numerics()
     if mine != numerics:
         raise RuntimeError(f"worker {socket.gethostname()} runs gearlib numerics {mine}, the client {numerics}")
+    _share_cores()
     t0 = time.perf_counter()
     res = func(points, state, **kwargs)
     dt = time.perf_counter() - t0
@@ -380,6 +398,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
             if st is None:
                 data = {k: np.full((P,) + shape, fill, dtype=dt) for k, (shape, dt, fill) in outputs.items()}
             seconds = {}
+            remote_writes = []
             finished = sorted(done)
 
             def bounds(k):
@@ -394,7 +413,9 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
 
             def keep(k, res, secs, written=False):
                 if st is not None:
-                    if not written:
+                    if written:
+                        remote_writes.append(k)
+                    else:
                         st.write(k, res, secs)
                 else:
                     lo, hi = bounds(k)
@@ -432,7 +453,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
                 data = st.lazy() if lazy else _read_all(st, finished, outputs, P)
             result = RunResult(data=data, done=finished, n_points=P, chunk=chunk, complete=len(finished) == K,
                                elapsed_s=elapsed, chunks_computed=len(seconds), chunks_resumed=resumed, store=st,
-                               chunk_seconds=seconds)
+                               chunk_seconds=seconds, chunks_written_by_workers=len(remote_writes))
         finally:
             if lock is not None:
                 lock.release()

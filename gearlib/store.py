@@ -53,6 +53,8 @@ ATTR = "gearlib"
 #: gearlib, numba or numpy version) makes an existing store refuse to be resumed.
 NUMERIC_SOURCES = ("kernels/*.py", "engine.py", "model.py", "stiffness.py", "friction.py", "geometry.py")
 _CODEC_BYTES = 4  # the crc32c checksum zarr appends to every chunk file
+#: Largest block [bytes] of the widest output read at once from a store (``Store.lazy``).
+READ_BLOCK_BYTES = 32 << 20
 
 
 class StoreError(ValueError):
@@ -367,15 +369,20 @@ class Store:
 
         return zarr.open_array(str(self.path / "inputs" / name), mode="r")[:]
 
-    def lazy(self) -> dict:
-        """lazy() -> {output: dask array} over the store's chunks (read and checksum-verified on compute)."""
+    def lazy(self, block_bytes=None) -> dict:
+        """lazy(block_bytes=READ_BLOCK_BYTES) -> {output: dask array} over the store (read and
+        checksum-verified on compute), in blocks of whole chunks of at most ~block_bytes for the widest
+        output (the same blocks for every output), so reading a store of any size holds one block."""
         import dask.array as da
 
+        block_bytes = READ_BLOCK_BYTES if block_bytes is None else int(block_bytes)
+        row = max(int(np.prod(shape, dtype=np.int64)) * dt.itemsize for shape, dt, _ in self.outputs.values())
+        m = max(1, block_bytes // max(1, self.chunk * row))
         out = {}
         for name, (shape, dt, _) in self.outputs.items():
             r = _Reader(str(self.path), name, (self.n_points,) + shape, dt)
-            out[name] = da.from_array(r, chunks=(self.chunk,) + shape, asarray=True, lock=False, fancy=False,
-                                      name=f"gearlib-store-{self.uuid}-{name}")
+            out[name] = da.from_array(r, chunks=(m * self.chunk,) + shape, asarray=True, lock=False, fancy=False,
+                                      name=f"gearlib-store-{self.uuid}-{name}-{m}")
         return out
 
 

@@ -158,7 +158,8 @@ def machine_memory() -> int:
         pass
     for f in ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"):
         try:
-            v = open(f).read().strip()
+            with open(f) as fh:
+                v = fh.read().strip()
             if v.isdigit() and 0 < int(v) < (total or 1 << 62):
                 total = int(v)
         except OSError:

@@ -85,7 +85,7 @@ def add_run_options(p, what="results"):
                         "this machine, all cores)")
     p.add_argument("--chunk", type=int, metavar="N",
                    help="points per chunk (default: sized for about 0.5 s a chunk; a new --store keeps its own)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (the bar goes to stderr, one step per chunk)")
 
 
 def _exit_code(code):

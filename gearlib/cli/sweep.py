@@ -49,7 +49,7 @@ def _run(args) -> int:
             warnings.simplefilter("ignore", ShortRecordWarning)  # printed above, once, as one line
             return sweep(p, args.param, values, transient=args.transient, periods=args.periods,
                          steps_per_period=args.steps, start=args.init, keep=args.keep, lle=args.lle,
-                         progress=False if args.quiet else None, store=args.store, scheduler=args.scheduler,
+                         progress=not args.quiet, store=args.store, scheduler=args.scheduler,
                          chunk=args.chunk)
 
     def report(ds):
