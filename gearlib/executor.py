@@ -49,8 +49,9 @@ __all__ = ["run", "RunResult", "Interrupted", "chunk_size", "kernel_busy", "reso
 
 #: A chunk should take about this long [s] by the cost estimate (progress and stops every ~0.5 s) ...
 TARGET_CHUNK_S = 0.5
-#: ... and at least 8 points per thread (vector efficiency) unless that takes longer than this [s].
-MAX_CHUNK_S = 1.5
+#: ... or up to this long when a 0.5 s chunk has too few points per thread for the vector loop (long
+#: transients), so such runs keep the kernels' speed; the bar still moves at least every ~2 s.
+MAX_CHUNK_S = 1.2
 #: After a stop request, wait this long [s] for the running chunk to finish (and keep it).
 GRACE_S = 1.0
 #: Poll interval [s] of the waiting loops.
@@ -110,23 +111,43 @@ class RunResult:
 
 
 # ----------------------------------------------------------------------------- chunk size
-def chunk_size(n_points, cost_s=None, *, threads=None, workers=1) -> int:
-    """chunk_size(n_points, cost_s=None, *, threads=None, workers=1) -> points per chunk
+def batch_factor(m) -> float:
+    """batch_factor(m) -> how much slower per point a kernel call is with m points per thread than a large
+    batch (the vectorised inner loop needs tens of points; measured: ~7x alone, ~3x at 8, ~1 from ~50)."""
+    return min(7.0, max(1.0, 10.0 / max(m, 1e-9) ** 0.6))
 
-    From ``cost_s``, the estimated time of one point on this machine (with its numba threads): about
-    TARGET_CHUNK_S per chunk, at least 8 points per thread if that stays under MAX_CHUNK_S, at least 4
-    chunks per Dask worker, chunks of equal size. Without an estimate: one chunk."""
+
+def chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True) -> int:
+    """chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True) -> points per chunk
+
+    The largest chunk estimated to take at most TARGET_CHUNK_S, from ``cost_s``, the time of one point
+    in a large batch on this machine with its numba threads (``batched``: smaller batches are slower,
+    ``batch_factor``; else points run one at a time and cost ``cost_s`` each); up to MAX_CHUNK_S when
+    that chunk would be too small for the vector loop; at least one point per thread; at least 4 chunks
+    per Dask worker; chunks of equal size. Without an estimate: one chunk."""
     P = int(n_points)
     if P <= 1:
         return 1
     if threads is None:
         from .kernels import numba_threads
         threads = numba_threads()
+    threads = max(1, int(threads))
     if not cost_s or cost_s <= 0 or not math.isfinite(cost_s):
         c = P
     else:
-        c = int(TARGET_CHUNK_S / cost_s)
-        c = max(c, min(8 * max(1, threads), int(MAX_CHUNK_S / cost_s)))
+        def t(c):
+            return c * cost_s * (batch_factor(c / threads) if batched else 1.0)
+
+        def largest(limit):  # t is increasing in c: the largest c with t(c) <= limit
+            lo, hi = 1, P
+            while lo < hi:
+                mid = (lo + hi + 1) // 2
+                lo, hi = (mid, hi) if t(mid) <= limit else (lo, mid - 1)
+            return lo
+        c = largest(TARGET_CHUNK_S)
+        if batched and batch_factor(c / threads) > 1.0:  # too few points for the vector loop: longer chunks
+            c = largest(MAX_CHUNK_S)
+        c = max(c, min(P, threads) if batched else 1)
     if workers > 1:
         c = min(c, -(-P // (4 * workers)))
     c = max(1, min(P, c))
@@ -293,8 +314,9 @@ def _share_cores():
         numba.set_num_threads(n)
 
 
-def _remote_call(func, points, state, kwargs, carry, store_ref, k, numerics):
-    """Run one chunk on a Dask worker (and write it to the store when the store path is visible here)."""
+def _remote_call(func, points, state, kwargs, carry, store_ref, k, numerics, return_data=True):
+    """Run one chunk on a Dask worker and write it to the store when the store path is visible here;
+    return its data when asked to (or when it could not be written)."""
     mine = _store.numerics()
     if mine != numerics:
         raise RuntimeError(f"worker {socket.gethostname()} runs gearlib numerics {mine}, the client {numerics}")
@@ -312,7 +334,7 @@ def _remote_call(func, points, state, kwargs, carry, store_ref, k, numerics):
         except OSError:
             written = False
     out["written"] = written
-    if not written:
+    if return_data or not written:
         out["data"] = res
     return out
 
@@ -324,12 +346,16 @@ def _take(points, lo, hi):
     return list(points[lo:hi])
 
 
+def _bytes_per_point(outputs) -> int:
+    return int(sum(int(np.prod(shape, dtype=np.int64)) * dt.itemsize for shape, dt, _ in outputs.values()))
+
+
 def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="parallel", state=None,
-        carry=None, chunk=None, cost_s=None, store=None, kind="points", arguments=None, inputs=None,
-        scheduler=None, progress=None, desc="points", lazy=True, grace_s=None) -> RunResult:
+        carry=None, chunk=None, cost_s=None, batched=True, store=None, kind="points", arguments=None,
+        inputs=None, scheduler=None, progress=None, desc="points", lazy=None, grace_s=None) -> RunResult:
     """run(points, func, *, outputs, kwargs=None, per_point=None, order="parallel", state=None, carry=None,
-    chunk=None, cost_s=None, store=None, kind="points", arguments=None, inputs=None, scheduler=None,
-    progress=None, desc="points", lazy=True, grace_s=None) -> RunResult
+    chunk=None, cost_s=None, batched=True, store=None, kind="points", arguments=None, inputs=None,
+    scheduler=None, progress=None, desc="points", lazy=None, grace_s=None) -> RunResult
 
     Compute ``func(points[chunk], state, **kwargs, **{k: v[chunk] for k, v in per_point.items()})`` for
     every chunk of ``points`` and assemble the outputs. ``outputs``: {name: (trailing shape, dtype, fill)}
@@ -337,9 +363,11 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
     functions (they are sent to Dask workers). ``order``: "parallel" (state None; chunks independent),
     "forward" / "backward" (sequential: chunk 0 / the last chunk first from ``state``, each next chunk
     from ``carry(result, **kwargs)``). ``chunk``: points per chunk (default ``chunk_size`` from
-    ``cost_s``, the estimated seconds per point). ``store``: a path for the checkpoint store, made for
-    ``kind``, ``arguments`` (every argument that changes a result, JSON-able) and ``inputs`` ({name: 1-D
-    array}); with a store the returned data are dask arrays over it (``lazy=False``: read into memory).
+    ``cost_s``, the estimated seconds per point in a large batch, or per point alone if not ``batched``).
+    ``store``: a path for the checkpoint store, made for ``kind``, ``arguments`` (every argument that
+    changes a result, JSON-able) and ``inputs`` ({name: 1-D array}). ``lazy``: with a store, return dask
+    arrays over it instead of holding the outputs in memory (default: when twice the outputs would need
+    more than half of the machine's memory); then memory stays bounded by a few chunks whatever P.
     ``scheduler``: None (local), a ``distributed.Client`` or an address. ``progress``: None (a bar on
     stderr when the run is estimated longer than PROGRESS_AFTER_S), True or False.
     Raises ``Interrupted`` on SIGINT / SIGTERM (see the module docstring)."""
@@ -358,106 +386,124 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
             raise ValueError(f"per_point {name} has {len(a)} values, points {P}")
     outputs = {k: (tuple(int(s) for s in shape), np.dtype(dt), fill) for k, (shape, dt, fill) in outputs.items()}
     grace_s = GRACE_S if grace_s is None else float(grace_s)
+    if store is None:
+        lazy = False
+    elif lazy is None:
+        from .sweeps import machine_memory
+        lazy = 2 * P * _bytes_per_point(outputs) > 0.5 * machine_memory()
     import numba
     threads = numba.get_num_threads()
 
     client, owned = resolve_scheduler(scheduler)
+    lock = None
     try:
         n_workers, n_threads = _check_workers(client) if client is not None else (1, threads)
         if chunk is None:
-            chunk = chunk_size(P, cost_s, threads=threads, workers=n_workers if client is not None else 1)
+            chunk = chunk_size(P, cost_s, threads=threads, workers=n_workers if client is not None else 1,
+                               batched=batched)
         else:
             chunk = int(chunk)
             if not 1 <= chunk:
                 raise ValueError(f"chunk={chunk} is out of range, allowed: an integer >= 1")
             chunk = min(chunk, P)
-
-        lock = None
         st = None
+        pending = None  # a new store: created while the first chunk computes
         if store is not None:
             path = _store.check_path(store)
             lock = files.lock(path, "store").acquire()
-        try:
-            if store is not None:
-                st = _store.Store.open(path, kind=kind, arguments=arguments or {}, inputs=inputs or {},
-                                       outputs=outputs, n_points=P, chunk=chunk, order=order)
+            open_kw = dict(kind=kind, arguments=arguments or {}, inputs=inputs or {}, outputs=outputs, n_points=P,
+                           order=order)
+            if _store.is_new(path) and client is None:
+                pending = open_kw
+            else:  # an existing store is validated before anything is computed
+                st = _store.Store.open(path, chunk=chunk, **open_kw)
                 chunk = st.chunk
-            K = -(-P // chunk)
-            done = set(st.done()) if st is not None else set()
-            seq = list(range(K)) if order != "backward" else list(range(K - 1, -1, -1))
-            todo = [k for k in seq if k not in done]
-            resumed = len(done)
-            if sequential and done:
-                n_prefix = len(done)
-                if set(seq[:n_prefix]) != done:
-                    raise _store.StoreError(f"store {st.path}: its finished chunks are not a prefix of the "
-                                            f"{order} path ({sorted(done)[:8]}...); the store is damaged")
-                state = carry(st.read(seq[n_prefix - 1]), **kwargs)
+        K = -(-P // chunk)
+        done = set(st.done()) if st is not None else set()
+        seq = list(range(K)) if order != "backward" else list(range(K - 1, -1, -1))
+        todo = [k for k in seq if k not in done]
+        resumed = len(done)
+        data = None if lazy else {k: np.full((P,) + shape, fill, dtype=dt) for k, (shape, dt, fill) in outputs.items()}
+        if data is not None and done:  # read back (checksums verified) what an earlier run finished
+            for k in sorted(done):
+                lo, hi = st.bounds(k)
+                r = st.read(k)
+                for name in outputs:
+                    data[name][lo:hi] = r[name]
+        if sequential and done:
+            n_prefix = len(done)
+            if set(seq[:n_prefix]) != done:
+                raise _store.StoreError(f"store {st.path}: its finished chunks are not a prefix of the "
+                                        f"{order} path ({sorted(done)[:8]}...); the store is damaged")
+            state = carry(st.read(seq[n_prefix - 1]), **kwargs)
+        seconds = {}
+        remote_writes = []
+        finished = sorted(done)
 
-            data = None
-            if st is None:
-                data = {k: np.full((P,) + shape, fill, dtype=dt) for k, (shape, dt, fill) in outputs.items()}
-            seconds = {}
-            remote_writes = []
-            finished = sorted(done)
+        def bounds(k):
+            return k * chunk, min(P, (k + 1) * chunk)
 
-            def bounds(k):
-                return k * chunk, min(P, (k + 1) * chunk)
+        def args_of(k, s):
+            lo, hi = bounds(k)
+            kw = dict(kwargs)
+            for name, a in per_point.items():
+                kw[name] = a[lo:hi]
+            return _take(points, lo, hi), s, kw
 
-            def args_of(k, s):
-                lo, hi = bounds(k)
-                kw = dict(kwargs)
-                for name, a in per_point.items():
-                    kw[name] = a[lo:hi]
-                return _take(points, lo, hi), s, kw
+        def prepare():
+            nonlocal st, pending
+            if pending is not None:
+                st = _store.Store.open(path, chunk=chunk, **pending)
+                pending = None
 
-            def keep(k, res, secs, written=False):
-                if st is not None:
-                    if written:
-                        remote_writes.append(k)
-                    else:
-                        st.write(k, res, secs)
-                else:
-                    lo, hi = bounds(k)
-                    for name in outputs:
-                        data[name][lo:hi] = res[name]
-                seconds[k] = secs
-                finished.append(k)
-                if bar is not None:
-                    lo, hi = bounds(k)
-                    bar.update(hi - lo)
-
-            remaining = sum(bounds(k)[1] - bounds(k)[0] for k in todo)
-            est = (cost_s or 0.0) * remaining / max(1, n_workers if client is not None else 1)
-            show = progress if progress is not None else est > PROGRESS_AFTER_S
-            bar = None
-            if show and todo:
-                from tqdm.auto import tqdm
-                bar = tqdm(total=P, initial=P - remaining, unit="pt", desc=desc, smoothing=0.1)
-            t0 = time.perf_counter()
-            interrupted = None
-            try:
-                with _stop_on_signals() as stop:
-                    if client is None:
-                        interrupted = _local_loop(todo, func, args_of, keep, carry, sequential, state, stop,
-                                                  grace_s, threads, kwargs)
-                    else:
-                        interrupted = _dask_loop(client, todo, func, args_of, keep, carry, sequential, state,
-                                                 stop, st, 1 if sequential else 2 * n_threads + 1)
-            finally:
-                if bar is not None:
-                    bar.close()
-            elapsed = time.perf_counter() - t0
-            finished = sorted(set(finished))
+        def keep(k, res, secs, written=False):
+            prepare()
             if st is not None:
-                data = st.lazy() if lazy else _read_all(st, finished, outputs, P)
-            result = RunResult(data=data, done=finished, n_points=P, chunk=chunk, complete=len(finished) == K,
-                               elapsed_s=elapsed, chunks_computed=len(seconds), chunks_resumed=resumed, store=st,
-                               chunk_seconds=seconds, chunks_written_by_workers=len(remote_writes))
+                if written:
+                    remote_writes.append(k)
+                else:
+                    st.write(k, res, secs)
+            if data is not None:
+                lo, hi = bounds(k)
+                for name in outputs:
+                    data[name][lo:hi] = res[name]
+            seconds[k] = secs
+            finished.append(k)
+            if bar is not None:
+                lo, hi = bounds(k)
+                bar.update(hi - lo)
+
+        remaining = sum(bounds(k)[1] - bounds(k)[0] for k in todo)
+        est = (cost_s or 0.0) * remaining / max(1, n_workers if client is not None else 1)
+        show = progress if progress is not None else est > PROGRESS_AFTER_S
+        bar = None
+        if show and todo:
+            from tqdm.auto import tqdm
+            bar = tqdm(total=P, initial=P - remaining, unit="pt", desc=desc, smoothing=0.1)
+        t0 = time.perf_counter()
+        interrupted = None
+        try:
+            with _stop_on_signals() as stop:
+                if client is None:
+                    interrupted = _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace_s,
+                                              threads, kwargs, prepare)
+                else:
+                    interrupted = _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop,
+                                             st, 1 if sequential else 2 * n_threads + 1, data is not None)
+            prepare()  # nothing was kept (an empty or at once interrupted run): the store exists all the same
         finally:
-            if lock is not None:
-                lock.release()
+            if bar is not None:
+                bar.close()
+        elapsed = time.perf_counter() - t0
+        finished = sorted(set(finished))
+        if data is None:
+            data = st.lazy()
+        result = RunResult(data=data, done=finished, n_points=P, chunk=chunk, complete=len(finished) == K,
+                           elapsed_s=elapsed, chunks_computed=len(seconds), chunks_resumed=resumed, store=st,
+                           chunk_seconds=seconds, chunks_written_by_workers=len(remote_writes))
     finally:
+        if lock is not None:
+            lock.release()
         if owned:
             with contextlib.suppress(Exception):
                 client.close()
@@ -468,19 +514,10 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
     return result
 
 
-def _read_all(st, finished, outputs, P):
-    data = {k: np.full((P,) + shape, fill, dtype=dt) for k, (shape, dt, fill) in outputs.items()}
-    for k in finished:
-        lo, hi = st.bounds(k)
-        r = st.read(k)
-        for name in outputs:
-            data[name][lo:hi] = r[name]
-    return data
-
-
-def _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace_s, threads, kwargs):
-    """Chunks in the kernel thread, one ahead: while chunk k+1 computes, chunk k is kept. Returns the
-    signal number if stopped by a signal, else None."""
+def _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace_s, threads, kwargs, prepare):
+    """Chunks in the kernel thread, one ahead: while chunk k+1 computes, chunk k is kept (and a new store
+    is created, ``prepare``, while the first computes). Returns the signal number if stopped by a signal,
+    else None."""
     kt = _kernel_thread()
 
     def submit(k, s):
@@ -491,6 +528,12 @@ def _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace
     if k is None:
         return None
     fut = submit(k, state) if not stop.is_set() else None
+    try:
+        prepare()
+    except BaseException:
+        if fut is not None:
+            fut.cancel()
+        raise
     while fut is not None:
         try:
             while True:
@@ -517,7 +560,7 @@ def _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace
     return stop.signum if stop.is_set() else None
 
 
-def _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop, st, limit):
+def _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop, st, limit, hold):
     """Chunks on Dask workers, at most ``limit`` in flight; finished chunks kept as they arrive (written by
     the worker when it sees the store, else here). Returns the signal number if stopped, else None."""
     numerics = _store.numerics()
@@ -529,7 +572,7 @@ def _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop
     def submit(k, s):
         pts, s, kw = args_of(k, s)
         f = client.submit(_remote_call, func, pts, s, kw, carry if sequential else None, store_ref, k, numerics,
-                          key=f"gearlib-chunk-{token}-{k}", pure=False)
+                          hold, key=f"gearlib-chunk-{token}-{k}", pure=False)
         inflight[f] = k
 
     for _ in range(limit):

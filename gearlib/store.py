@@ -43,7 +43,7 @@ import numpy as np
 
 from . import files
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "StoreError", "Store", "numerics", "write_chunk", "check_path",
+__all__ = ["FORMAT", "FORMAT_VERSION", "StoreError", "Store", "numerics", "write_chunk", "check_path", "is_new",
            "NUMERIC_SOURCES"]
 
 FORMAT = "gearlib-store"
@@ -144,6 +144,12 @@ def _read_manifest(path: Path) -> dict:
         raise StoreError(f"store {path}: store format version {man.get('format_version')!r}, this gearlib "
                          f"reads version {FORMAT_VERSION}; use a new path")
     return man
+
+
+def is_new(path) -> bool:
+    """is_new(path) -> True when there is nothing at ``path`` yet (or an empty directory)."""
+    p = Path(path)
+    return not p.exists() or (p.is_dir() and not any(p.iterdir()))
 
 
 class Store:

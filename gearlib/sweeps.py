@@ -9,7 +9,8 @@ diverging point is marked (status 1, NaN data) and the sweep goes on. Results ar
 the chunking, batching, thread count or number of machines.
 
 Long runs (``docs/runs.md``): ``store=PATH`` writes every finished chunk to a zarr checkpoint store and a
-second call with the same arguments resumes (the Dataset is then read lazily from the store);
+second call with the same arguments resumes (a result too big for memory is returned lazily, read from
+the store chunk by chunk);
 ``scheduler=`` runs the chunks on Dask workers; Ctrl-C stops within a chunk and raises
 ``executor.Interrupted`` whose ``dataset`` holds the finished points (``complete = 0``, status -2 where
 not computed). A sweep that would need more than half of the machine's memory without a store is refused.
@@ -45,8 +46,8 @@ SWEEP_LLE_PERIODS = 300
 #: Cost model of the chunk sizes (estimates only; results never depend on them) [s per point-step]: a
 #: point alone in a kernel call (sequential start modes, table fields such as mu), and a tangent step of
 #: the Lyapunov kernel relative to a plain step; plus the coefficient tables of a new mu [s].
-SEQ_STEP_COST_S = 2.5e-8
-LLE_STEP_FACTOR = 3.0
+SEQ_STEP_COST_S = 3e-8
+LLE_STEP_FACTOR = 5.0
 TABLE_COST_S = 5e-3
 #: Memory model: bytes held per point = MEMORY_FACTOR x the raw outputs + MEMORY_EXTRA (impact strings,
 #: the value itself, netCDF encoding copies of one variable at a time).
@@ -316,13 +317,13 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
 
 
 def _execute(points, build, *, kind, arguments, inputs, outputs, kwargs, order, store, scheduler, chunk,
-             cost_s, progress):
+             cost_s, progress, batched=True):
     """executor.run with the sweep chunk function; the Dataset (``build(run_result)``), also of the
     finished points when interrupted (``Interrupted.dataset``)."""
     state = (kwargs["x0"], kwargs["v0"]) if order != "parallel" else None
     try:
         run = _executor.run(points, _chunk, outputs=outputs, kwargs=kwargs, order=order, state=state,
-                            carry=_carry if order != "parallel" else None, chunk=chunk, cost_s=cost_s,
+                            carry=_carry if order != "parallel" else None, chunk=chunk, cost_s=cost_s, batched=batched,
                             store=store, kind=kind, arguments=arguments, inputs=inputs, scheduler=scheduler,
                             progress=progress, desc=kind)
     except _executor.Interrupted as exc:
@@ -351,8 +352,9 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     state, variable ``lle``, per unit tau) or the number of averaging periods.
     ``progress``: None (a bar on stderr, per finished chunk, for sweeps estimated longer than a few
     seconds), True or False. ``store``: a path: finished chunks go to a zarr checkpoint store; calling
-    again with the same arguments resumes (only missing chunks are computed) and the returned Dataset is
-    read lazily from the store (``.load()`` brings it into memory). ``scheduler``: a
+    again with the same arguments resumes (only missing chunks are computed); a result that would not fit
+    in half of the memory is then returned lazily (dask arrays read from the store, so memory stays
+    bounded by the chunk size; ``files.write_netcdf`` streams it). ``scheduler``: a
     ``dask.distributed.Client`` or an address "tcp://host:8786": the chunks run on its workers (identical
     results). ``chunk``: points per chunk (default: sized for ~0.5 s per chunk).
     Ctrl-C raises ``executor.Interrupted`` with ``.dataset`` = the finished points (``complete = 0``).
@@ -390,10 +392,11 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     def build(run):
         return _dataset(run, (name,), {name: values}, (values.size,), b, params, settings, Q, keep)
 
-    cost = _cost_per_point(transient, periods, S, n_lle, order != "parallel", isinstance(points, Varied))
+    alone = order != "parallel" or isinstance(points, Varied)
+    cost = _cost_per_point(transient, periods, S, n_lle, alone, isinstance(points, Varied))
     return _execute(points, build, kind="sweep", arguments=arguments, inputs={name: values},
                     outputs=_outputs(periods, n_series * Q, n_lle), kwargs=kwargs, order=order, store=store,
-                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress)
+                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone)
 
 
 def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transient: int = TRANSIENT,
@@ -432,7 +435,8 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
         return _dataset(run, (name1, name2), {name1: v1, name2: v2}, (v1.size, v2.size), b, params, settings, 4,
                         "poincare")
 
-    cost = _cost_per_point(transient, periods, S, 0, False, isinstance(points, Varied))
+    alone = isinstance(points, Varied)
+    cost = _cost_per_point(transient, periods, S, 0, False, alone)
     return _execute(points, build, kind="sweep_grid", arguments=arguments, inputs={name1: v1, name2: v2},
                     outputs=_outputs(periods, 0, 0), kwargs=kwargs, order="parallel", store=store,
-                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress)
+                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone)

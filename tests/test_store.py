@@ -4,7 +4,6 @@ store, a foreign zarr store or a non-store directory are refused with one line. 
 import json
 import os
 import signal
-import threading
 
 import numpy as np
 import pytest
@@ -146,9 +145,17 @@ def test_truncated_and_damaged_stores_refused(tmp_path):
     with pytest.raises(store.StoreError, match="of poincare_X is missing; the store is truncated"):
         gl.sweep(P, "Omega", VALS, store=path, chunk=10, **KW)
     open(f, "wb").write(data[:-1] + bytes([data[-1] ^ 1]))  # same size, one flipped bit: caught on read
-    ds = gl.sweep(P, "Omega", VALS, store=path, chunk=10, **KW)
-    with pytest.raises(store.StoreError, match="damaged"):
-        ds.poincare_X.values
+    with pytest.raises(store.StoreError, match="chunk 2 of poincare_X is damaged"):
+        gl.sweep(P, "Omega", VALS, store=path, chunk=10, **KW)  # resuming reads the finished chunks back
+    r = executor.run(sweeps._points(P, Omega=VALS), sweeps._chunk, outputs=sweeps._outputs(8, 0, 0),
+                     kwargs=dict(x0=0.0, v0=0.0, transient=30, periods=8, steps_per_period=64, samples_per_period=32,
+                                 series_periods=0, lle_periods=0, order="parallel"),
+                     chunk=10, store=str(tmp_path / "lazy.zarr"), kind="t", lazy=True)
+    g = os.path.join(str(tmp_path / "lazy.zarr"), "poincare_X", "c", "1", "0")
+    b = open(g, "rb").read()
+    open(g, "wb").write(b[:-1] + bytes([b[-1] ^ 1]))
+    with pytest.raises(store.StoreError, match="poincare_X is damaged"):
+        r.data["poincare_X"].compute()
     open(f, "wb").write(data)
     os.unlink(os.path.join(path, "extremes", "zarr.json"))  # an array's metadata gone
     with pytest.raises(store.StoreError, match="array extremes is missing or damaged"):
@@ -187,26 +194,34 @@ def test_store_in_use_refused(tmp_path):
             gl.sweep(P, "Omega", VALS, store=path, **KW)
 
 
-def test_sigint_in_process_keeps_finished_chunks(reference, tmp_path):
-    """Ctrl-C during sweep(): Interrupted with the finished points (complete = 0, status -2 elsewhere);
-    with a store the same call resumes to the reference."""
+def test_sigint_in_process_keeps_finished_chunks(tmp_path, monkeypatch):
+    """Ctrl-C during sweep() (sent while the 4th chunk computes): Interrupted with the finished points
+    (complete = 0, status -2 elsewhere); with a store the same call resumes to the reference."""
     vals = np.linspace(0.3, 1.8, 400)
-    kw = dict(KW, transient=300)
-    ref = gl.sweep(P, "Omega", vals, **kw)
+    ref = gl.sweep(P, "Omega", vals, **KW)
+    real = sweeps._chunk
     for path in (None, str(tmp_path / "run.zarr")):
-        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-        timer.start()
+        calls = []
+
+        def chunk(*a, **k):
+            calls.append(1)
+            if len(calls) == 4:
+                os.kill(os.getpid(), signal.SIGINT)  # delivered to the main thread, which waits
+            return real(*a, **k)
+
+        monkeypatch.setattr(sweeps, "_chunk", chunk)
         with pytest.raises(executor.Interrupted) as exc:
-            gl.sweep(P, "Omega", vals, store=path, chunk=8, **kw)
-        timer.join()
+            gl.sweep(P, "Omega", vals, store=path, chunk=8, **KW)
         r, part = exc.value.result, exc.value.dataset
-        assert 0 < r.points_done < 400 and not r.complete and part.attrs["complete"] == 0
-        assert part.attrs["points_done"] == r.points_done
+        assert exc.value.signum == signal.SIGINT and "interrupted (SIGINT)" in str(exc.value)
+        assert 3 * 8 <= r.points_done <= 5 * 8 and not r.complete and part.attrs["complete"] == 0
+        assert part.attrs["points_done"] == r.points_done and len(calls) <= 5
         done = r.done_mask()
         np.testing.assert_array_equal(part.poincare_X.values[done], ref.poincare_X.values[done])
         assert np.all(part.status.values[~done] == -2) and np.all(part.impact.values[~done] == "not computed")
         assert np.all(np.isnan(part.poincare_X.values[~done]))
-    ds = gl.sweep(P, "Omega", vals, store=path, chunk=8, **kw)
+    monkeypatch.setattr(sweeps, "_chunk", real)
+    ds = gl.sweep(P, "Omega", vals, store=path, chunk=8, **KW)
     same(ref, ds, VARS)
 
 
@@ -226,8 +241,13 @@ def test_short_record_warns():
 
 
 def test_chunk_size_model():
-    assert executor.chunk_size(1000, None) == 1000
-    assert executor.chunk_size(10_000, 1e-3, threads=2) == 500  # 0.5 s a chunk, equal chunks
-    assert executor.chunk_size(10_000, 0.3, threads=2) == 5  # long points: fewer, but >= 8/thread if < 1.5 s
-    assert executor.chunk_size(10_000, 0.1, threads=2) == 15
-    assert executor.chunk_size(10_000, 1e-6, threads=2, workers=4) == 625  # >= 4 chunks per worker
+    cs = executor.chunk_size
+    assert cs(1000, None) == 1000
+    assert cs(10_000, 1e-3, threads=2) == 500  # 0.5 s a chunk, equal chunks
+    assert cs(10_000, 5.4e-4, threads=2) == 910
+    # long points: a 0.5 s chunk would be too small for the vector loop: up to 1.2 s, keeping its speed
+    c = cs(10_000, 1.55e-2, threads=2)
+    assert c > 40 and executor.TARGET_CHUNK_S < c * 1.55e-2 * executor.batch_factor(c / 2) <= executor.MAX_CHUNK_S
+    assert cs(10_000, 1.0, threads=2) == 2  # one point per thread, whatever the cost
+    assert cs(10_000, 0.1, threads=2, batched=False) == 5  # points one at a time: 0.5 s
+    assert cs(10_000, 1e-6, threads=2, workers=4) == 625  # >= 4 chunks per worker
