@@ -56,6 +56,8 @@ MAX_CHUNK_S = 1.2
 GRACE_S = 1.0
 #: Poll interval [s] of the waiting loops.
 POLL_S = 0.05
+#: A chunk's outputs stay below this size [bytes] (memory of a run with a store ~ a few chunks).
+MAX_CHUNK_BYTES = 64 << 20
 #: Show a progress bar (progress=None) when the run is estimated longer than this [s].
 PROGRESS_AFTER_S = 3.0
 ORDERS = ("parallel", "forward", "backward")
@@ -117,14 +119,16 @@ def batch_factor(m) -> float:
     return min(7.0, max(1.0, 10.0 / max(m, 1e-9) ** 0.6))
 
 
-def chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True) -> int:
-    """chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True) -> points per chunk
+def chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True, bytes_per_point=0) -> int:
+    """chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True, bytes_per_point=0)
+    -> points per chunk
 
     The largest chunk estimated to take at most TARGET_CHUNK_S, from ``cost_s``, the time of one point
     in a large batch on this machine with its numba threads (``batched``: smaller batches are slower,
     ``batch_factor``; else points run one at a time and cost ``cost_s`` each); up to MAX_CHUNK_S when
     that chunk would be too small for the vector loop; at least one point per thread; at least 4 chunks
-    per Dask worker; chunks of equal size. Without an estimate: one chunk."""
+    per Dask worker; at most MAX_CHUNK_BYTES of outputs; chunks of equal size. Without an estimate: one
+    chunk (within MAX_CHUNK_BYTES)."""
     P = int(n_points)
     if P <= 1:
         return 1
@@ -150,6 +154,8 @@ def chunk_size(n_points, cost_s=None, *, threads=None, workers=1, batched=True) 
         c = max(c, min(P, threads) if batched else 1)
     if workers > 1:
         c = min(c, -(-P // (4 * workers)))
+    if bytes_per_point > 0:
+        c = min(c, MAX_CHUNK_BYTES // int(bytes_per_point))
     c = max(1, min(P, c))
     n = -(-P // c)
     return -(-P // n)
@@ -400,7 +406,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
         n_workers, n_threads = _check_workers(client) if client is not None else (1, threads)
         if chunk is None:
             chunk = chunk_size(P, cost_s, threads=threads, workers=n_workers if client is not None else 1,
-                               batched=batched)
+                               batched=batched, bytes_per_point=_bytes_per_point(outputs))
         else:
             chunk = int(chunk)
             if not 1 <= chunk:

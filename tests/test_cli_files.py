@@ -165,3 +165,30 @@ def test_atomic_text_and_bytes(tmp_path):
     files.write_text(p, "one")
     files.write_text(p, "two")
     assert p.read_text() == "two" and os.listdir(tmp_path) == ["r.txt"]
+
+
+_MEM = """
+import resource, sys
+import gearlib.sweeps as sw, gearlib.store as st
+sw.machine_memory = lambda: 8 << 20   # a 'machine' of 8 MB: every run here streams through the store
+st.READ_BLOCK_BYTES = 1 << 20         # and reads it back in 1 MB blocks
+from gearlib.cli import main
+rc = main(sys.argv[1:])
+print(rc, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def test_memory_bounded_with_store(tmp_path):
+    """With --store, the peak memory of a sweep and of its --out write does not grow with the number of
+    points: 40,000 more points (34 MB of results) add less than 12 MB (without a store: ~45 MB)."""
+    peak = {}
+    for n in (10_000, 50_000):
+        r = subprocess.run([sys.executable, "-c", _MEM, *SWEEP, "--num", str(n), "--transient", "0", "--periods", "50",
+                            "--steps", "32", "--chunk", "1000", "--store", str(tmp_path / f"{n}.zarr"),
+                            "--out", str(tmp_path / f"{n}.nc"), "--quiet"], capture_output=True, text=True, env=ENV,
+                           timeout=120)
+        rc, kb = r.stdout.split()[-2:]
+        assert rc == "0", r.stderr
+        peak[n] = int(kb) / 1024
+        assert xr.open_dataset(tmp_path / f"{n}.nc").sizes["Omega"] == n
+    assert peak[50_000] - peak[10_000] < 12, peak
