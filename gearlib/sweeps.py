@@ -316,10 +316,20 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
     return ds
 
 
+def _finished_part(ds, run, dim, row_len):
+    """The rows of ``ds`` along ``dim`` from the first to the last finished point (``row_len`` points per
+    row, row-major): what an interrupted run hands back (its size grows with the finished work only)."""
+    done = np.flatnonzero(run.done_mask())
+    if done.size == 0:
+        return ds.isel({dim: slice(0, 0)})
+    return ds.isel({dim: slice(int(done[0]) // row_len, int(done[-1]) // row_len + 1)})
+
+
 def _execute(points, build, *, kind, arguments, inputs, outputs, kwargs, order, store, scheduler, chunk,
-             cost_s, progress, batched=True):
-    """executor.run with the sweep chunk function; the Dataset (``build(run_result)``), also of the
-    finished points when interrupted (``Interrupted.dataset``)."""
+             cost_s, progress, batched=True, dim=None, row_len=1):
+    """executor.run with the sweep chunk function; the Dataset (``build(run_result)``), and when
+    interrupted ``Interrupted.dataset``: its rows from the first to the last finished point (``complete =
+    0``; status -2 where not computed)."""
     state = (kwargs["x0"], kwargs["v0"]) if order != "parallel" else None
     try:
         run = _executor.run(points, _chunk, outputs=outputs, kwargs=kwargs, order=order, state=state,
@@ -328,7 +338,7 @@ def _execute(points, build, *, kind, arguments, inputs, outputs, kwargs, order, 
                             progress=progress, desc=kind)
     except _executor.Interrupted as exc:
         if exc.result is not None:
-            exc.dataset = build(exc.result)
+            exc.dataset = _finished_part(build(exc.result), exc.result, dim, row_len)
         raise
     return build(run)
 
@@ -357,7 +367,8 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     bounded by the chunk size; ``files.write_netcdf`` streams it). ``scheduler``: a
     ``dask.distributed.Client`` or an address "tcp://host:8786": the chunks run on its workers (identical
     results). ``chunk``: points per chunk (default: sized for ~0.5 s per chunk).
-    Ctrl-C raises ``executor.Interrupted`` with ``.dataset`` = the finished points (``complete = 0``).
+    Ctrl-C raises ``executor.Interrupted`` with ``.dataset`` = the finished points (``complete = 0``,
+    ``points_done``; the values from the first to the last finished one, status -2 where not computed).
     Returns a Dataset with dims (name, sample): poincare_X, poincare_V, x_min, x_max, Fk_min, Fk_max,
     status, impact, final_X, final_V (+ X_series, V_series over (name, t), lle); attrs ``complete`` = 1.
     """
@@ -396,7 +407,7 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     cost = _cost_per_point(transient, periods, S, n_lle, alone, isinstance(points, Varied))
     return _execute(points, build, kind="sweep", arguments=arguments, inputs={name: values},
                     outputs=_outputs(periods, n_series * Q, n_lle), kwargs=kwargs, order=order, store=store,
-                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone)
+                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone, dim=name)
 
 
 def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transient: int = TRANSIENT,
@@ -439,4 +450,5 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     cost = _cost_per_point(transient, periods, S, 0, False, alone)
     return _execute(points, build, kind="sweep_grid", arguments=arguments, inputs={name1: v1, name2: v2},
                     outputs=_outputs(periods, 0, 0), kwargs=kwargs, order="parallel", store=store,
-                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone)
+                    scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone,
+                    dim=name1, row_len=v2.size)

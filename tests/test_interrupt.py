@@ -128,12 +128,12 @@ def test_sigint_without_store_writes_partial_then_completes(tmp_path, reference)
     msg = r.err.decode().strip().splitlines()[-1]
     assert msg.startswith("interrupted (SIGINT): ") and "written to" in msg and "(complete = 0)" in msg, msg
     assert r.out == ""  # no JSON summary for an interrupted run
-    part = xr.load_dataset(out)
-    assert part.attrs["complete"] == 0 and 150 <= part.attrs["points_done"] < NUM
-    done = part.status.values != -2
-    assert done.sum() == part.attrs["points_done"]
+    part = xr.load_dataset(out)  # the finished points: a prefix of the sweep (local chunks finish in order)
+    n = part.attrs["points_done"]
+    assert part.attrs["complete"] == 0 and 150 <= n < NUM and part.sizes["Omega"] == n
+    assert np.all(part.status.values != -2)
     for v in VARS:
-        np.testing.assert_array_equal(part[v].values[done], reference[v].values[done], err_msg=v)
+        np.testing.assert_array_equal(part[v].values, reference[v].values[:n], err_msg=v)
     f = finish(*ARGS, "--out", out, "--quiet")  # a partial --out is replaced without --force
     assert f.returncode == 0, f.stderr
     same_as(reference, out)

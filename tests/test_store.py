@@ -216,13 +216,40 @@ def test_sigint_in_process_keeps_finished_chunks(tmp_path, monkeypatch):
         assert exc.value.signum == signal.SIGINT and "interrupted (SIGINT)" in str(exc.value)
         assert 3 * 8 <= r.points_done <= 5 * 8 and not r.complete and part.attrs["complete"] == 0
         assert part.attrs["points_done"] == r.points_done and len(calls) <= 5
-        done = r.done_mask()
-        np.testing.assert_array_equal(part.poincare_X.values[done], ref.poincare_X.values[done])
-        assert np.all(part.status.values[~done] == -2) and np.all(part.impact.values[~done] == "not computed")
-        assert np.all(np.isnan(part.poincare_X.values[~done]))
+        done = r.done_mask()  # local chunks finish in order: the part is the finished prefix
+        assert part.sizes["Omega"] == r.points_done and np.all(part.status.values != -2)
+        np.testing.assert_array_equal(part.poincare_X.values, ref.poincare_X.values[done])
+        np.testing.assert_array_equal(part.Omega.values, vals[done])
+        full = r.data["status"]  # the run's outputs: fill values (status -2) where not computed
+        assert np.all(full[~done] == -2) and np.all(np.isnan(r.data["poincare_X"][~done]))
     monkeypatch.setattr(sweeps, "_chunk", real)
     ds = gl.sweep(P, "Omega", vals, store=path, chunk=8, **KW)
     same(ref, ds, VARS)
+
+
+def test_sigint_grid_part(monkeypatch):
+    """An interrupted 2-D map hands back its rows up to the last finished point (the rest of the last row
+    not computed: status -2, impact "not computed", NaN)."""
+    v1, v2 = np.linspace(0.6, 1.4, 6), np.linspace(0.2, 1.0, 5)
+    ref = sweeps.sweep_grid(P, "Omega", v1, "b", v2, **KW)
+    real, calls = sweeps._chunk, []
+
+    def chunk(*a, **k):
+        calls.append(1)
+        if len(calls) == 3:
+            os.kill(os.getpid(), signal.SIGINT)
+        return real(*a, **k)
+
+    monkeypatch.setattr(sweeps, "_chunk", chunk)
+    with pytest.raises(executor.Interrupted) as exc:
+        sweeps.sweep_grid(P, "Omega", v1, "b", v2, chunk=4, **KW)
+    part, n = exc.value.dataset, exc.value.result.points_done
+    assert n in (12, 16) and part.sizes["Omega"] == -(-n // 5) and part.sizes["b"] == 5
+    flat = part.status.values.ravel()
+    assert np.all(flat[:n] != -2) and np.all(flat[n:] == -2)
+    assert np.all(part.impact.values.ravel()[n:] == "not computed")
+    got = part.poincare_X.values.reshape(-1, 8)[:n]
+    np.testing.assert_array_equal(got, ref.poincare_X.values.reshape(-1, 8)[:n])
 
 
 def test_memory_refused_without_store():
