@@ -44,8 +44,8 @@ import numpy as np
 from . import files
 from . import store as _store
 
-__all__ = ["run", "RunResult", "Interrupted", "chunk_size", "kernel_busy", "resolve_scheduler",
-           "TARGET_CHUNK_S", "MAX_CHUNK_S", "GRACE_S", "ORDERS"]
+__all__ = ["run", "RunResult", "Interrupted", "ChunkFailed", "chunk_size", "batch_factor", "kernel_busy",
+           "resolve_scheduler", "TARGET_CHUNK_S", "MAX_CHUNK_S", "GRACE_S", "ORDERS"]
 
 #: A chunk should take about this long [s] by the cost estimate (progress and stops every ~0.5 s) ...
 TARGET_CHUNK_S = 0.5
@@ -75,6 +75,10 @@ class Interrupted(KeyboardInterrupt):
 
     def __str__(self):
         return str(self.args[0])
+
+
+class ChunkFailed(RuntimeError):
+    """A chunk failed on the Dask cluster (its worker's error in one line); finished chunks are kept."""
 
 
 @dataclass
@@ -397,6 +401,8 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
     elif lazy is None:
         from .sweeps import machine_memory
         lazy = 2 * P * _bytes_per_point(outputs) > 0.5 * machine_memory()
+    if lazy:
+        import dask.array  # noqa: F401 - now, not after a stop request (it takes ~0.3 s)
     import numba
     threads = numba.get_num_threads()
 
@@ -513,7 +519,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
         if owned:
             with contextlib.suppress(Exception):
                 client.close()
-    if interrupted is not None:
+    if interrupted is not None and not result.complete:  # a signal after the last chunk: the run is done
         name = signal.Signals(interrupted).name if interrupted in signal.Signals._value2member_map_ else "signal"
         raise Interrupted(f"interrupted ({name}): {len(result.done)} of {result.n_chunks} chunks "
                           f"({result.points_done} of {P} points) finished", result, interrupted)
@@ -599,7 +605,7 @@ def _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop
                 k = inflight.pop(f)
                 if f.status != "finished":
                     exc = f.exception() if f.status == "error" else None
-                    raise RuntimeError(f"chunk {k} failed on the Dask cluster: "
+                    raise ChunkFailed(f"chunk {k} failed on the Dask cluster: "
                                        f"{type(exc).__name__ + ': ' if exc else ''}"
                                        f"{' '.join(str(exc or f.status).split())[:200]}")
                 out = f.result()

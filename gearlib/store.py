@@ -97,7 +97,7 @@ def plain(obj):
 
 
 def _digest(a: np.ndarray) -> str:
-    return hashlib.sha256(np.ascontiguousarray(a, dtype="<f8").tobytes()).hexdigest()
+    return hashlib.sha256(memoryview(np.ascontiguousarray(a, dtype="<f8")).cast("B")).hexdigest()
 
 
 def _input_summary(a):
@@ -267,10 +267,10 @@ class Store:
                                  f"arguments {w['n']} in [{w['min']}, {w['max']}]; {hint}")
             old = self.input(name)
             new = np.asarray(inputs[name], dtype=float).ravel()
-            i = int(np.flatnonzero(~((old == new) | (np.isnan(old) & np.isnan(new))))[0]) if old.shape == new.shape \
-                else 0
-            raise StoreError(f"store {p}: {name} values differ at element {i} (store {float(old[i])!r}, now {float(new[i])!r}); "
-                             f"{hint}")
+            same = (old == new) | (np.isnan(old) & np.isnan(new)) if old.shape == new.shape else np.zeros(1, bool)
+            i = int(np.flatnonzero(~same)[0])
+            raise StoreError(f"store {p}: {name} values differ at element {i} (store {float(old[i])!r}, "
+                             f"now {float(new[i])!r}); {hint}")
         for key in ("n_points", "order", "outputs"):
             if json.dumps(have[key], sort_keys=True) != json.dumps(want[key], sort_keys=True):  # NaN fills
                 raise StoreError(f"store {p}: layout differs ({key} {have[key]!r}, now {want[key]!r}); {hint}")

@@ -141,6 +141,11 @@ def run_long(args, compute, report) -> int:
             code = 130
             print("interrupted", file=sys.stderr)
             return code
+        except executor.ChunkFailed as exc:
+            code = 1
+            kept = f"; the finished chunks are in the store {args.store}" if args.store else ""
+            print(f"error: {' '.join(str(exc).split())}{kept}", file=sys.stderr)
+            return code
         if out:
             try:
                 files.write_netcdf(ds, out)
