@@ -28,12 +28,14 @@ intact and the unfinished one absent. One run at a time uses a store (``files.lo
 """
 from __future__ import annotations
 
+import contextlib
 import datetime
 import hashlib
 import json
 import os
 import shutil
 import socket
+import struct
 import sys
 import uuid as _uuid
 from functools import lru_cache
@@ -126,6 +128,35 @@ def check_path(path, option="--store") -> Path:
     return p
 
 
+_GROUP = {"attributes": {}, "zarr_format": 3, "node_type": "group"}
+
+
+def _json_fill(v):
+    if isinstance(v, float) and not np.isfinite(v):
+        return "NaN" if np.isnan(v) else ("Infinity" if v > 0 else "-Infinity")
+    return v
+
+
+def _array_meta(shape, chunks, dtype, fill) -> dict:
+    """The zarr v3 metadata of an uncompressed array with crc32c-checked chunks (as zarr 3 writes it)."""
+    dt = np.dtype(dtype)
+    if dt.kind not in "biuf":
+        raise ValueError(f"store: output dtype {dt} is not numeric")
+    fill = bool(fill) if dt.kind == "b" else (int(fill) if dt.kind in "iu" else float(fill))
+    return {"shape": [int(s) for s in shape], "data_type": "bool" if dt.kind == "b" else dt.name,
+            "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [int(c) for c in chunks]}},
+            "chunk_key_encoding": {"name": "default", "configuration": {"separator": "/"}},
+            "fill_value": _json_fill(fill),
+            "codecs": [{"name": "bytes"} if dt.itemsize == 1 else
+                       {"name": "bytes", "configuration": {"endian": "little"}}, {"name": "crc32c"}],
+            "attributes": {}, "zarr_format": 3, "node_type": "array", "storage_transformers": []}
+
+
+def _write_json(f: Path, doc) -> None:
+    f.parent.mkdir(parents=True, exist_ok=True)
+    f.write_text(json.dumps(doc, indent=2, allow_nan=True))
+
+
 def _read_manifest(path: Path) -> dict:
     meta = path / "zarr.json"
     if not meta.is_file():
@@ -207,27 +238,26 @@ class Store:
 
     @staticmethod
     def _create(path: Path, man: dict, inputs: dict):
-        import zarr
-        from zarr.codecs import Crc32cCodec
-
+        """Write the store's zarr v3 metadata (the documents zarr writes, without its per-call overhead)
+        and inputs into a temporary directory beside ``path``, then rename it into place."""
         tmp = path.with_name(f".{path.name}{files.TMP_TAG}{os.getpid()}-{_uuid.uuid4().hex[:8]}")
         try:
-            g = zarr.open_group(str(tmp), mode="w-", zarr_format=3)
-            kw = dict(compressors=[Crc32cCodec()], chunk_key_encoding={"name": "default", "separator": "/"})
+            tmp.mkdir()
             P, C, K = man["n_points"], man["chunk"], man["n_chunks"]
-            ig = g.create_group("inputs")
+            _write_json(tmp / "inputs" / "zarr.json", _GROUP)
             for name, a in inputs.items():
-                a = np.ascontiguousarray(a, dtype=float).ravel()
-                z = ig.create_array(name, shape=a.shape, chunks=(max(1, min(a.size, 1 << 20)),), dtype="f8",
-                                    fill_value=np.nan, **kw)
-                z[:] = a
+                a = np.ascontiguousarray(a, dtype="<f8").ravel()
+                n = max(1, a.size)
+                _write_json(tmp / "inputs" / name / "zarr.json", _array_meta((a.size,), (n,), np.float64, np.nan))
+                if a.size:
+                    Store._put(tmp / "inputs" / name / "c" / "0", a)
             for name, spec in man["outputs"].items():
                 shape = tuple(spec["shape"])
-                g.create_array(name, shape=(P,) + shape, chunks=(C,) + shape, dtype=np.dtype(spec["dtype"]),
-                               fill_value=spec["fill"], **kw)
-            g.create_array("chunk_seconds", shape=(K,), chunks=(1,), dtype="f8", fill_value=np.nan, **kw)
-            g.create_array("chunk_done", shape=(K,), chunks=(1,), dtype="u1", fill_value=0, **kw)
-            g.attrs[ATTR] = man  # last: a directory without it is not a store
+                _write_json(tmp / name / "zarr.json",
+                            _array_meta((P,) + shape, (C,) + shape, np.dtype(spec["dtype"]), spec["fill"]))
+            _write_json(tmp / "chunk_seconds" / "zarr.json", _array_meta((K,), (1,), np.float64, np.nan))
+            _write_json(tmp / "chunk_done" / "zarr.json", _array_meta((K,), (1,), np.uint8, 0))
+            _write_json(tmp / "zarr.json", dict(_GROUP, attributes={ATTR: man}))  # last: the manifest
             try:
                 os.rename(tmp, path)  # atomic; replaces an empty directory, fails on a non-empty one
             except OSError as exc:
@@ -340,17 +370,44 @@ class Store:
     def write(self, k, result: dict, seconds: float = float("nan")) -> None:
         """write(k, result, seconds=nan): chunk k's outputs (arrays with first dim = its points), then its
         compute time, then its ``chunk_done`` file (last: the chunk counts as finished only when all is on
-        disk)."""
+        disk). Each chunk file is written directly in zarr's format (little-endian bytes of the whole
+        chunk, the edge chunk padded with the fill value, then the crc32c), atomically (a temporary file
+        renamed into place): the same bytes zarr would write, without its per-call overhead."""
         lo, hi = self.bounds(k)
-        z = self._arrays()
-        for name, (shape, dt, _) in self.outputs.items():
+        for name, (shape, dt, fill) in self.outputs.items():
             a = np.asarray(result[name])
             if a.shape != (hi - lo,) + shape:
                 raise ValueError(f"store {self.path}: output {name} of chunk {k} has shape {a.shape}, "
                                  f"expected {(hi - lo,) + shape}")
-            z[name][lo:hi] = a.astype(dt, copy=False)
-        z["chunk_seconds"][k] = float(seconds)
-        z["chunk_done"][k] = 1
+            if hi - lo < self.chunk:  # the edge chunk is stored whole
+                full = np.full((self.chunk,) + shape, fill, dtype=dt)
+                full[: hi - lo] = a
+                a = full
+            self._put(self._chunk_file(name, k, len(shape)), a.astype(dt.newbyteorder("<"), copy=False))
+        self._put(self._chunk_file("chunk_seconds", k, 0), np.array([seconds], "<f8"))
+        self._put(self._chunk_file("chunk_done", k, 0), np.array([1], "u1"))
+
+    @staticmethod
+    def _put(f: Path, a: np.ndarray) -> None:
+        import google_crc32c
+
+        data = memoryview(np.ascontiguousarray(a)).cast("B")
+        crc = struct.pack("<I", google_crc32c.value(data))
+        tmp = f.with_name(f".{f.name}.{os.getpid()}-{_uuid.uuid4().hex[:8]}.partial")
+        try:
+            try:
+                fh = open(tmp, "wb")
+            except FileNotFoundError:
+                f.parent.mkdir(parents=True, exist_ok=True)
+                fh = open(tmp, "wb")
+            with fh:
+                fh.write(data)
+                fh.write(crc)
+            os.replace(tmp, f)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+            raise
 
     def read(self, k) -> dict:
         """read(k) -> the outputs of chunk k (numpy), checksums verified (StoreError if damaged)."""

@@ -58,6 +58,13 @@ def test_store_equals_memory_and_resumes(reference, tmp_path):
     assert man["kind"] == "sweep" and man["arguments"]["periods"] == 8 and man["arguments"]["params"]["zeta"] == 0.07
     assert man["numerics"]["gearlib"] == gl.__version__ and man["inputs"]["Omega"]["n"] == 40
     np.testing.assert_array_equal(st.input("Omega"), VALS)
+    # gearlib writes the chunk files itself: plain zarr reads the same values (the edge chunk too)
+    g = zarr.open_group(path, mode="r")
+    np.testing.assert_array_equal(g["poincare_X"][:], reference.poincare_X.values)
+    np.testing.assert_array_equal(g["extremes"][:, 1], reference.x_max.values)
+    np.testing.assert_array_equal(g["status"][:], reference.status.values)
+    np.testing.assert_array_equal(g["inputs"]["Omega"][:], VALS)
+    assert list(g["chunk_done"][:]) == [1] * 6 and np.all(g["chunk_seconds"][:] > 0)
 
 
 def test_resume_computes_only_missing_chunks(reference, tmp_path):
