@@ -53,7 +53,7 @@ TARGET_CHUNK_S = 0.5
 #: transients), so such runs keep the kernels' speed; the bar still moves at least every ~2 s.
 MAX_CHUNK_S = 1.2
 #: After a stop request, wait this long [s] for the running chunk to finish (and keep it).
-GRACE_S = 1.0
+GRACE_S = 0.8
 #: Poll interval [s] of the waiting loops.
 POLL_S = 0.05
 #: A chunk's outputs stay below this size [bytes] (memory of a run with a store ~ a few chunks).
