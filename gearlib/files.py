@@ -94,19 +94,86 @@ def write_text(path, text: str, encoding: str = "utf-8") -> Path:
     return write_bytes(path, text.encode(encoding))
 
 
+#: netCDF writes go block by block of at most this many bytes (a stop request is honoured between blocks).
+WRITE_BLOCK_BYTES = 32 << 20
+
+
+class _WriteStopped(Exception):
+    """Raised between two blocks of a netCDF write after SIGINT / SIGTERM (outside xarray's file locks)."""
+
+
+@contextlib.contextmanager
+def _deferred_signals():
+    """While active (main thread only): SIGINT / SIGTERM set the returned event instead of raising."""
+    import signal
+    import threading
+
+    stop = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+    prev = {}
+
+    def handler(signum, frame):
+        stop.signum = signum
+        stop.set()
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        h = signal.getsignal(sig)
+        if h is signal.SIG_IGN or (sig == signal.SIGTERM and h not in (signal.SIG_DFL, None)):
+            continue
+        prev[sig] = h if h is not None else signal.SIG_DFL
+        signal.signal(sig, handler)
+    try:
+        yield stop
+    finally:
+        for sig, h in prev.items():
+            signal.signal(sig, h)
+
+
+def _blocks(ds):
+    """``ds`` with its in-memory fixed-size variables split into dask blocks of at most WRITE_BLOCK_BYTES
+    along their first dimension (lazy variables keep their blocks), so a write goes block by block."""
+    import numpy as np
+
+    todo = {k: v for k, v in ds.data_vars.items() if v.ndim and v.chunks is None and v.dtype.kind in "biufcUS"}
+    if not todo:
+        return ds
+    new = {}
+    for k, v in todo.items():
+        row = int(np.prod(v.shape[1:])) * v.dtype.itemsize or 1
+        new[k] = v.chunk({v.dims[0]: max(1, WRITE_BLOCK_BYTES // row)})
+    return ds.assign(new)
+
+
 def write_netcdf(ds, path, **kwargs) -> Path:
     """write_netcdf(ds, path, **to_netcdf_kwargs) -> Path
 
-    ``ds.to_netcdf`` into a temporary file beside ``path``, renamed into place when complete. Lazy (dask)
-    variables are computed chunk by chunk in this thread (the synchronous scheduler: bounded memory, and a
-    KeyboardInterrupt stops the write at once instead of leaving worker threads holding xarray's file lock).
-    An interrupted or failed write removes the temporary file and leaves the old ``path`` as it was."""
+    ``ds.to_netcdf`` into a temporary file beside ``path``, renamed into place when complete. The data
+    are written block by block (at most WRITE_BLOCK_BYTES, in this thread: bounded memory for lazy data).
+    SIGINT / SIGTERM during the write stop it at the next block boundary (never inside xarray's file
+    locks, where a KeyboardInterrupt leaves ``to_netcdf`` waiting forever on its own lock), remove the
+    temporary file and raise KeyboardInterrupt; a failed write removes it too. The old ``path`` is then
+    as it was."""
     import dask
+    from dask.callbacks import Callback
 
     path = Path(path)
-    with atomic_path(path) as tmp:
-        with dask.config.set(scheduler="synchronous"):
-            ds.to_netcdf(tmp, **kwargs)
+    with _deferred_signals() as stop:
+
+        class _Check(Callback):
+            def _pretask(self, key, dsk, state):
+                if stop.is_set():
+                    raise _WriteStopped()
+
+        try:
+            with atomic_path(path) as tmp:
+                with dask.config.set(scheduler="synchronous"), _Check():
+                    _blocks(ds).to_netcdf(tmp, **kwargs)
+                if stop.is_set():  # the signal came after the last block: do not replace the old file
+                    raise _WriteStopped()
+        except _WriteStopped:
+            raise KeyboardInterrupt(f"interrupted while writing {path}") from None
     return path
 
 

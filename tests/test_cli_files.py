@@ -192,3 +192,28 @@ def test_memory_bounded_with_store(tmp_path):
         peak[n] = int(kb) / 1024
         assert xr.open_dataset(tmp_path / f"{n}.nc").sizes["Omega"] == n
     assert peak[50_000] - peak[10_000] < 12, peak
+
+
+def test_sigint_during_write_stops_at_once(tmp_path):
+    """Ctrl-C while the netCDF file is written (in-memory and lazy data): KeyboardInterrupt within a
+    fraction of a second (before: a hang on xarray's own file lock), the old file kept, no temporary left."""
+    import threading
+
+    path = tmp_path / "f.nc"
+    files.write_text(path, "old")
+    ds = xr.Dataset({f"a{i}": (("i", "j"), np.random.default_rng(i).random((10000, 1000))) for i in range(3)})
+    for data in (ds, ds.chunk({"i": 1000})):
+        sent = []
+
+        def killer():
+            while not [f for f in os.listdir(tmp_path) if files.TMP_TAG in f]:
+                time.sleep(0.001)
+            time.sleep(0.02)
+            sent.append(time.time())
+            os.kill(os.getpid(), signal.SIGINT)
+
+        threading.Thread(target=killer, daemon=True).start()
+        with pytest.raises(KeyboardInterrupt, match="interrupted while writing"):
+            files.write_netcdf(data, path)
+        assert time.time() - sent[0] < 1.0
+        assert path.read_text() == "old" and os.listdir(tmp_path) == ["f.nc"]
