@@ -84,7 +84,8 @@ def add_run_options(p, what="results"):
                    help="Dask scheduler address (tcp://host:8786): run the chunks on its workers (default: "
                         "this machine, all cores)")
     p.add_argument("--chunk", type=int, metavar="N",
-                   help="points per chunk (default: sized for about 0.5 s a chunk; a new --store keeps its own)")
+                   help="points per chunk (default: sized for about 0.5 s a chunk; an existing --store keeps the "
+                        "chunk size it was made with)")
     p.add_argument("--quiet", action="store_true", help="no progress bar (the bar goes to stderr, one step per chunk)")
 
 
