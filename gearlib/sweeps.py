@@ -114,8 +114,8 @@ class Varied:
         return np.full(self.n, float(getattr(self.base, name)))
 
     def take(self, index) -> list:
-        idx = np.arange(self.n)[index]
-        return [self.base.replace(**{k: float(v[i]) for k, v in self.values.items()}) for i in np.atleast_1d(idx)]
+        idx = range(self.n)[index] if isinstance(index, slice) else np.atleast_1d(index)
+        return [self.base.replace(**{k: float(v[i]) for k, v in self.values.items()}) for i in idx]
 
 
 def _values(name, values):
