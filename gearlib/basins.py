@@ -25,8 +25,9 @@ import numpy as np
 import xarray as xr
 
 from . import engine as _engine
+from . import executor as _executor
 from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period
-from .kernels import DIVERGENCE_LIMIT
+from .kernels import DIVERGENCE_LIMIT, numba_threads
 from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, TRANSIENT, Points
 from .model import Params
 from .validate import integer, number
@@ -103,9 +104,18 @@ def group_attractors(poincare, status):
     return index, reps, periods
 
 
+def _basin_chunk(points, state, *, x0, v0, transient, periods, steps_per_period):
+    """One chunk of a basin grid (``executor.run``, locally or on a Dask worker): the engine's batch from the
+    chunk's initial states."""
+    r = _engine.run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
+    return {k: r[k] for k in ("poincare_X", "poincare_V", "final", "status")}
+
+
 def basins(params: Params, X_range, V_range, n: int, *, transient: int = 1000, periods: int = BASIN_PERIODS,
-           steps_per_period: int = STEPS_PER_PERIOD) -> xr.Dataset:
-    """basins(params, X_range, V_range, n, *, transient=1000, periods=200, steps_per_period=256) -> Dataset
+           steps_per_period: int = STEPS_PER_PERIOD, store=None, scheduler=None, chunk=None,
+           progress=None) -> xr.Dataset:
+    """basins(params, X_range, V_range, n, *, transient=1000, periods=200, steps_per_period=256, store=None,
+    scheduler=None, chunk=None, progress=None) -> Dataset
 
     The attractor reached from each initial state of the n x n grid X0 in ``X_range`` = (lo, hi), X0' in
     ``V_range``: integrate ``transient`` mesh periods, record ``periods`` Poincare points, group the cells
@@ -114,7 +124,11 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = 1000, p
     (-1: diverged); per attractor ``motion`` ("P1", "chaos", "diverged", ...; a repeated label gets " #2"
     etc.), ``label`` (the plain motion label), ``period``, ``lle``, ``fraction`` of the cells, ``cell``
     (its first member, flat index) and its Poincare points ``points_X``, ``points_V`` (attractor, sample)
-    (the orbit's points for a periodic attractor, NaN-padded)."""
+    (the orbit's points for a periodic attractor, NaN-padded).
+    The cells run in chunks through ``executor.run`` (docs/runs.md): ``store`` (a checkpoint path: the same
+    call again resumes), ``scheduler`` (Dask), ``chunk``, ``progress`` as in ``sweeps.sweep``. The grouping
+    needs every cell, so an interrupted run raises ``executor.Interrupted`` without a dataset (with a store
+    the finished chunks are kept)."""
     if not isinstance(params, Params):
         raise ValueError(f"params={params!r} must be a gearlib.Params")
     n = integer("n", n, 2, 4096)
@@ -134,8 +148,17 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = 1000, p
     periods = integer("periods", periods, 8, 10**6)
     gx, gv = np.meshgrid(X0, V0, indexing="ij")
     pts = Points.of(params, Omega=np.full(n * n, params.Omega))
-    r = _engine.run_batch(pts, gx.ravel(), gv.ravel(), transient=transient, periods=periods,
-                          steps_per_period=steps_per_period)
+    settings = dict(transient=transient, periods=periods, steps_per_period=steps_per_period)
+    run = _executor.run(
+        pts, _basin_chunk, kwargs=settings, per_point={"x0": gx.ravel(), "v0": gv.ravel()},
+        outputs={"poincare_X": ((periods,), np.float64, np.nan), "poincare_V": ((periods,), np.float64, np.nan),
+                 "final": ((2,), np.float64, np.nan), "status": ((), np.int64, -2)},
+        cost_s=(transient + periods) * steps_per_period * _engine.STEP_COST_S / numba_threads(), chunk=chunk,
+        store=store, kind="basins", inputs={"X0": gx.ravel(), "V0": gv.ravel()},
+        arguments=dict(params=params.as_dict(), X_range=[float(X0[0]), float(X0[-1])],
+                       V_range=[float(V0[0]), float(V0[-1])], n=n, **settings),
+        scheduler=scheduler, progress=progress, desc="basins", lazy=False)
+    r = {k: np.asarray(v) for k, v in run.data.items()}
     poincare = np.stack([r["poincare_X"], r["poincare_V"]], axis=-1)
     index, reps, pers = group_attractors(poincare, r["status"])
     k = len(reps)

@@ -23,8 +23,10 @@ import numpy as np
 import xarray as xr
 
 from . import engine as _engine
-from .analysis import IMPACT_STATES, MAX_PERIOD, PERIOD_RTOL, decide, impact_codes
+from . import executor as _executor
+from .analysis import IMPACT_STATES, MAX_PERIOD, MOTION_KINDS, PERIOD_RTOL, decide, impact_codes
 from .engine import LLE_PERIODS, LLE_TRANSIENT, PERIODS, POINT_FIELDS, STEPS_PER_PERIOD, TRANSIENT, Points
+from .kernels import numba_threads
 from .model import FLOAT_FIELDS, Params, paper_params
 from .validate import choice, integer, number
 
@@ -107,17 +109,45 @@ def _exponents(points, res, periods_found, lle_transient, lle_periods, S):
     return lle
 
 
+def _map_chunk(points, state, *, x0, v0, transient, periods, lle_transient, lle_periods, steps_per_period):
+    """One chunk of a map (run by ``executor.run``, locally or on a Dask worker): the engine's batch, the
+    exponents and the labelling rule; per cell the extremes, status, exponent, kind (index into
+    ``analysis.MOTION_KINDS``) and period."""
+    res = _engine.run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
+    PX, PV = res["poincare_X"], res["poincare_V"]
+    lle = _exponents(points, res, strict_periods(PX, PV), lle_transient, lle_periods, steps_per_period)
+    n = len(points)
+    kind = np.full(n, MOTION_KINDS.index("diverged"), np.int64)
+    period = np.zeros(n, np.int64)
+    for i in np.flatnonzero(res["status"] == 0):
+        k, p, _ = decide(np.column_stack([PX[i], PV[i]]), lle[i], k01=False)
+        kind[i] = MOTION_KINDS.index(k)
+        period[i] = p if k == "periodic" else 0
+    return {"extremes": res["extremes"], "status": res["status"], "lle": lle, "kind": kind, "period": period}
+
+
+#: Outputs of ``_map_chunk``: trailing shape, dtype, fill for cells not computed.
+_MAP_OUTPUTS = {"extremes": ((4,), np.float64, np.nan), "status": ((), np.int64, -2), "lle": ((), np.float64, np.nan),
+                "kind": ((), np.int64, -2), "period": ((), np.int64, 0)}
+
+
 def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int = PERIODS, x0: float = 0.0,
                v0: float = 0.0, lle_transient: int = LLE_TRANSIENT, lle_periods: int = LLE_PERIODS,
-               steps_per_period: int = STEPS_PER_PERIOD) -> xr.Dataset:
+               steps_per_period: int = STEPS_PER_PERIOD, store=None, scheduler=None, chunk=None,
+               progress=None) -> xr.Dataset:
     """motion_map(params, x, y, *, transient=500, periods=200, x0=0.0, v0=0.0, lle_transient=200,
-    lle_periods=600, steps_per_period=256) -> xarray.Dataset
+    lle_periods=600, steps_per_period=256, store=None, scheduler=None, chunk=None, progress=None)
+    -> xarray.Dataset
 
     Motion class, largest Lyapunov exponent and impact state over the grid of two parameters ``x`` and
     ``y`` (``axis`` specs: "Omega:0.2:2.2:200" or (name, values)), the other parameters from ``params``.
     Dataset on dims (x name, y name): ``motion`` (the labels of ``state``: "P1", "chaos", "quasi-periodic",
     "diverged"), ``kind``, ``period`` (0 if none), ``lle`` (per unit tau), ``impact`` ("none",
-    "single-sided", "double-sided", "n/a"), ``x_min``, ``x_max``, ``Fk_min``, ``Fk_max``, ``status``."""
+    "single-sided", "double-sided", "n/a"), ``x_min``, ``x_max``, ``Fk_min``, ``Fk_max``, ``status``.
+    The cells run in chunks through ``executor.run`` (docs/runs.md): ``store`` (a checkpoint path: the same
+    call again resumes), ``scheduler`` (Dask), ``chunk``, ``progress`` as in ``sweeps.sweep``; Ctrl-C raises
+    ``executor.Interrupted`` with ``.dataset`` = the map with the finished cells (``complete = 0``, status -2
+    and motion "not computed" elsewhere)."""
     if not isinstance(params, Params):
         raise ValueError(f"params={params!r} must be a gearlib.Params")
     (xn, xv), (yn, yv) = axis(x), axis(y)
@@ -130,37 +160,45 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     x0, v0 = _engine.check_state(x0, v0)
     gx, gy = np.meshgrid(xv, yv, indexing="ij")
     pts = Points.of(params, **{xn: gx.ravel(), yn: gy.ravel()})
-    res = _engine.run_batch(pts, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
-    PX, PV = res["poincare_X"], res["poincare_V"]
-    lle = _exponents(pts, res, strict_periods(PX, PV), lle_transient, lle_periods, steps_per_period)
-    n = len(pts)
-    motion = np.empty(n, dtype=object)
-    kind = np.empty(n, dtype=object)
-    period = np.zeros(n, np.int64)
-    for i in range(n):
-        if res["status"][i] != 0:
-            motion[i] = kind[i] = "diverged"
-            continue
-        k, p, _ = decide(np.column_stack([PX[i], PV[i]]), lle[i], k01=False)
-        kind[i] = k
-        motion[i] = f"P{p}" if k == "periodic" else ("chaos" if k == "chaotic" else k)
-        period[i] = p if k == "periodic" else 0
-    ext = res["extremes"]
+    settings = dict(x0=x0, v0=v0, transient=transient, periods=periods, lle_transient=lle_transient,
+                    lle_periods=lle_periods, steps_per_period=steps_per_period)
+    cost = ((transient + periods + 2.5 * (lle_transient + lle_periods)) * steps_per_period * _engine.STEP_COST_S
+            / numba_threads())
+    arguments = dict(params={k: v for k, v in params.as_dict().items() if k not in (xn, yn)}, x=xn, y=yn, **settings)
+    build = lambda run: _dataset(params, pts, run, xn, xv, yn, yv, settings)  # noqa: E731
+    try:
+        run = _executor.run(pts, _map_chunk, outputs=_MAP_OUTPUTS, kwargs=settings, cost_s=cost, chunk=chunk,
+                            store=store, kind="motion_map", inputs={xn: gx.ravel(), yn: gy.ravel()},
+                            arguments=arguments, scheduler=scheduler, progress=progress, desc="map")
+    except _executor.Interrupted as exc:
+        if exc.result is not None:
+            exc.dataset = build(exc.result)
+        raise
+    return build(run)
+
+
+def _dataset(params, pts, run, xn, xv, yn, yv, settings):
+    """The map Dataset from the executor's per-cell outputs (cells not computed: status -2)."""
+    d = {k: np.asarray(v) for k, v in run.data.items()}
+    ext, status, kind_i, period = d["extremes"], d["status"], d["kind"], d["period"]
+    names = np.asarray(MOTION_KINDS + ("not computed",), dtype=object)
+    kind = names[np.where(kind_i >= 0, kind_i, len(MOTION_KINDS))]
+    motion = np.where(kind == "periodic", np.char.add("P", period.astype(str)).astype(object),
+                      np.where(kind == "chaotic", "chaos", kind))
     codes = impact_codes(ext[:, 0], ext[:, 1], pts.field("b"))
     impact = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "n/a")
     dims = (xn, yn)
     shape = (xv.size, yv.size)
     ds = xr.Dataset({"motion": (dims, motion.reshape(shape).astype(str)),
                      "kind": (dims, kind.reshape(shape).astype(str)),
-                     "period": (dims, period.reshape(shape)), "lle": (dims, lle.reshape(shape)),
+                     "period": (dims, period.reshape(shape)), "lle": (dims, d["lle"].reshape(shape)),
                      "impact": (dims, impact.reshape(shape).astype(str)),
                      "x_min": (dims, ext[:, 0].reshape(shape)), "x_max": (dims, ext[:, 1].reshape(shape)),
                      "Fk_min": (dims, ext[:, 2].reshape(shape)), "Fk_max": (dims, ext[:, 3].reshape(shape)),
-                     "status": (dims, res["status"].reshape(shape))},
+                     "status": (dims, status.reshape(shape))},
                     coords={xn: xv, yn: yv})
     ds.attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
-    ds.attrs.update(x=xn, y=yn, transient=transient, periods=periods, x0=x0, v0=v0, lle_transient=lle_transient,
-                    lle_periods=lle_periods, steps_per_period=steps_per_period,
+    ds.attrs.update(x=xn, y=yn, **settings, complete=int(run.complete),
                     lle_method="Floquet exponent where the points repeat, else Benettin from the final state")
     ds["lle"].attrs["units"] = "per unit dimensionless time tau"
     return ds

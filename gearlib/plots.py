@@ -32,6 +32,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from . import analysis as _analysis
+from . import files
 from .analysis import IMPACT_STATES
 
 __all__ = [
@@ -154,7 +155,8 @@ def _figure_axes(ax, figsize):
 def save(fig: Figure, path_without_ext, formats=("png", "pdf"), dpi=150, close=True):
     """``save(fig, path_without_ext, formats=("png", "pdf"), dpi=150, close=True) -> list[str]``.
 
-    Create the parent folder, write ``path_without_ext.<fmt>`` for each format and close the
+    Create the parent folder, write ``path_without_ext.<fmt>`` for each format (each to a temporary file
+    beside it, renamed into place: ``files.atomic_path``) and close the
     figure (release its canvas; pyplot figures are also removed from pyplot's registry).
     Returns the written paths.
     """
@@ -170,7 +172,8 @@ def save(fig: Figure, path_without_ext, formats=("png", "pdf"), dpi=150, close=T
     with style():
         for fmt in formats:
             path = f"{base}.{fmt}"
-            fig.savefig(path, format=fmt, dpi=dpi)
+            with files.atomic_path(path) as tmp:  # a kill mid-write leaves the old file or the new one
+                fig.savefig(tmp, format=fmt, dpi=dpi)
             paths.append(path)
     if close:
         _close(fig)

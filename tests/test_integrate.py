@@ -19,6 +19,8 @@ from gearlib.analysis import impact_codes
 
 LIGHT = gl.paper_params("light")
 HEAVY = gl.paper_params("heavy")
+# the sweeps here record few periods on purpose (they compare integrators, not labels)
+pytestmark = pytest.mark.filterwarnings("ignore::gearlib.sweeps.ShortRecordWarning")
 
 
 @lru_cache(maxsize=None)

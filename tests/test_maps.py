@@ -64,3 +64,34 @@ def test_bad_axes(x, y, match):
 def test_axis_parses():
     name, v = axis("b:0.1:0.7:7")
     assert name == "b" and np.allclose(v, np.linspace(0.1, 0.7, 7))
+
+
+def test_map_and_basins_run_in_resumable_chunks(tmp_path):
+    """The map and the basins go through the executor: with a store, a second call computes nothing and
+    gives the same bits; the chunking does not change a cell."""
+    from gearlib import executor
+    from gearlib.basins import basins
+
+    p = gl.paper_params("light")
+    kw = dict(transient=60, periods=16, lle_transient=0, lle_periods=40)
+    whole = motion_map(p, "Omega:0.8:1.6:6", "b:0.3:1.0:5", **kw, progress=False)
+    chunked = motion_map(p, "Omega:0.8:1.6:6", "b:0.3:1.0:5", **kw, chunk=7, store=tmp_path / "m.zarr",
+                         progress=False)
+    calls = []
+    real = executor._local_call
+    try:
+        executor._local_call = lambda *a, **k: calls.append(1) or real(*a, **k)
+        again = motion_map(p, "Omega:0.8:1.6:6", "b:0.3:1.0:5", **kw, chunk=7, store=tmp_path / "m.zarr",
+                           progress=False)
+    finally:
+        executor._local_call = real
+    assert calls == []  # resumed: every chunk read back from the store
+    for v in ("motion", "lle", "impact", "x_min", "status"):
+        np.testing.assert_array_equal(whole[v].values, chunked[v].values)
+        np.testing.assert_array_equal(chunked[v].values, again[v].values)
+    assert whole.attrs["complete"] == 1
+    b1 = basins(gl.paper_params("light", Omega=2.1), (-2, 2), (-2, 2), 5, transient=100, periods=16, progress=False)
+    b2 = basins(gl.paper_params("light", Omega=2.1), (-2, 2), (-2, 2), 5, transient=100, periods=16, chunk=4,
+                store=tmp_path / "b.zarr", progress=False)
+    np.testing.assert_array_equal(b1.attractor.values, b2.attractor.values)
+    np.testing.assert_array_equal(b1.motion.values, b2.motion.values)

@@ -8,7 +8,8 @@ Options shared by several subcommands (the model parameters, with defaults from 
 are in ``options``.
 
 Errors: bad arguments and invalid values exit with status 2 and print one line ``error: <message>`` on
-stderr (no usage dump, no traceback).
+stderr (no usage dump, no traceback); Ctrl-C exits 130 with one line (long runs keep their finished work
+and say how to resume: ``options.run_long``).
 """
 from __future__ import annotations
 
@@ -71,3 +72,6 @@ def main(argv=None) -> int:
     except (CLIError, ValueError) as exc:
         print(f"error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # a subcommand without a long-run frame (run_long): one line, exit 130
+        print("interrupted", file=sys.stderr)
+        return 130

@@ -1,11 +1,12 @@
 """``python -m gearlib basins``: coexisting attractors and their basins over a grid of initial states
-(``gearlib.basins.basins``), optionally written to netCDF."""
+(``gearlib.basins.basins``), optionally written to netCDF. A long run like ``sweep`` (``--store``,
+``--scheduler``, Ctrl-C, ``--out`` checked first and written atomically; docs/runs.md)."""
 from __future__ import annotations
 
 import json
 import math
 
-from .options import add_param_options, params_from_args
+from .options import add_param_options, add_run_options, params_from_args, run_long
 
 ORDER = 60
 
@@ -27,16 +28,21 @@ def _run(args) -> int:
     from ..basins import basins
 
     p = params_from_args(args)
-    ds = basins(p, args.x_range, args.v_range, args.n, transient=args.transient, periods=args.periods)
-    if args.out:
-        ds.to_netcdf(args.out)
-    rep = attractors_report(ds)
-    if args.json:
-        print(json.dumps(rep))
-    else:
+
+    def compute():
+        return basins(p, args.x_range, args.v_range, args.n, transient=args.transient, periods=args.periods,
+                      store=args.store, scheduler=args.scheduler, chunk=args.chunk, progress=not args.quiet)
+
+    def report(ds):
+        rep = attractors_report(ds)
+        if args.json:
+            print(json.dumps(rep))
+            return 0
         for a in rep["attractors"]:
             print(f"{a['motion']:>16s}: {100 * a['fraction']:5.1f} % of the {args.n} x {args.n} initial states")
-    return 0
+        return 0
+
+    return run_long(args, compute, report)
 
 
 def register(subparsers) -> None:
@@ -52,6 +58,6 @@ def register(subparsers) -> None:
                    help="initial dX/dtau range (default -3 3)")
     p.add_argument("--transient", type=int, default=1000, help="transient mesh periods (default 1000)")
     p.add_argument("--periods", type=int, default=200, help="recorded Poincare points (default 200)")
-    p.add_argument("--out", help="netCDF output file")
+    add_run_options(p, "basins")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

@@ -1,5 +1,9 @@
 """``python -m gearlib map``: motion class, largest Lyapunov exponent and impact state over two parameters
-(``gearlib.maps.motion_map``), optionally written to netCDF."""
+(``gearlib.maps.motion_map``), optionally written to netCDF.
+
+A long run like ``sweep`` (``docs/runs.md``): ``--store PATH`` keeps every finished chunk of cells and the
+same command resumes; ``--scheduler`` runs the chunks on Dask workers; Ctrl-C keeps the finished cells and
+exits 130; ``--out`` is checked before anything is computed and written atomically."""
 from __future__ import annotations
 
 import json
@@ -8,7 +12,7 @@ import math
 import numpy as np
 
 from ..engine import LLE_PERIODS, LLE_TRANSIENT
-from .options import add_param_options, params_from_args
+from .options import add_param_options, add_run_options, params_from_args, run_long
 
 ORDER = 70
 
@@ -27,19 +31,24 @@ def _run(args) -> int:
     from ..maps import motion_map
 
     p = params_from_args(args)
-    ds = motion_map(p, args.x, args.y, transient=args.transient, periods=args.periods,
-                    lle_transient=args.lle_transient, lle_periods=args.lle_periods)
-    if args.out:
-        ds.to_netcdf(args.out)
-    if args.json:
-        print(json.dumps(map_report(ds)))
-    else:
+
+    def compute():
+        return motion_map(p, args.x, args.y, transient=args.transient, periods=args.periods,
+                          lle_transient=args.lle_transient, lle_periods=args.lle_periods, store=args.store,
+                          scheduler=args.scheduler, chunk=args.chunk, progress=not args.quiet)
+
+    def report(ds):
+        if args.json:
+            print(json.dumps(map_report(ds)))
+            return 0
         labels, counts = np.unique(ds.motion.values, return_counts=True)
         order = np.argsort(-counts, kind="stable")
         where = f", written to {args.out}" if args.out else ""
         print(f"{ds.attrs['x']} x {ds.attrs['y']}: {ds.motion.size} cells{where}")
         print("  " + ", ".join(f"{labels[i]} {counts[i]}" for i in order))
-    return 0
+        return 0
+
+    return run_long(args, compute, report)
 
 
 def register(subparsers) -> None:
@@ -58,6 +67,6 @@ def register(subparsers) -> None:
                    help=f"Lyapunov transient periods of non-periodic cells (default {LLE_TRANSIENT}, as state)")
     p.add_argument("--lle-periods", type=int, default=LLE_PERIODS,
                    help=f"Lyapunov averaging periods of non-periodic cells (default {LLE_PERIODS}, as state)")
-    p.add_argument("--out", help="netCDF output file")
+    add_run_options(p, "map")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)
