@@ -10,21 +10,26 @@ period 2*pi/Omega in tau, Poincare section strobed at tau_n = (2*pi*n + phase)/O
 
 Named constants (module top) and why they have the values they have
 -------------------------------------------------------------------
-``LLE_CHAOS_THRESHOLD = 0.01`` (per unit tau)
+``LLE_CHAOS_THRESHOLD = 0.01`` (per unit tau), ``LLE_CHAOS_FLOOR = 0.002``, ``LLE_CHAOS_Z = 3``
     A periodic attractor of the damped gear pair has a strictly negative largest Lyapunov exponent
-    (the damping term 2*zeta*(eta1+eta2)*X' contracts phase volume: the two exponents sum to minus the
-    mean damping coefficient, about -0.14 per unit tau for zeta = 0.07), a quasi-periodic attractor (an
-    invariant torus) has 0, a chaotic one > 0. A finite-time estimate over ~10^3 excitation periods
-    (~10^4 tau) carries an error of order 1e-3, so 0.01 sits an order above that noise and an order
-    below the exponents of developed chaos in such oscillators (~0.05-0.2). Weak chaos with
-    0 < lle < 0.01 is reported as quasi-periodic: use ``K01`` (0-1 test) to cross-check.
+    (the damping term contracts phase volume: the two exponents sum to minus the mean damping coefficient,
+    about -0.14 per unit tau for zeta = 0.07), a quasi-periodic attractor (an invariant torus) has 0, a
+    chaotic one > 0. A motion is chaotic when its exponent exceeds ``chaos_bound``: LLE_CHAOS_FLOOR +
+    LLE_CHAOS_Z x its standard error, when the error was measured (block estimates), i.e. positive beyond
+    three standard errors and above a floor that no converging periodic orbit or torus reached in the
+    paper's sweeps (largest measured there: +0.0006 over 200 periods, light load Omega = 1.92, a P1 still
+    converging); for a single estimate without a measured error, LLE_CHAOS_THRESHOLD = floor + 3 x
+    ``LLE_DEFAULT_ERROR`` (0.00267, the block scatter of one estimate over ~10^2 - 10^3 periods, measured
+    0.0003 - 0.0027 at chaotic points). Weakly chaotic windows have exponents across 0.005 - 0.012 (heavy
+    load, 0.00955 <= zeta <= 0.0102: 0.0085 - 0.0124 over 2000 periods), so a fixed 0.01 alone would
+    label them by the noise of the estimate.
 ``PERIOD_RTOL = 1e-6``
     Relative tolerance of ``detect_period``, scaled by the orbit size. Converged Poincare points of a
     fixed-step integrator repeat to round-off (~1e-12 relative); chaotic points differ by a sizeable
     fraction of the spread (even in banded chaos, bands are >~1e-3 of the spread wide). 1e-6 sits between.
 ``PERIOD_RTOL_LOOSE = 1e-3``
-    Second try used by ``classify`` only when the first try found no period but the LLE is clearly
-    negative (lle < -LLE_CHAOS_THRESHOLD): a negative exponent proves a periodic attractor, so missing
+    Second try of ``decision`` only when no period and no contraction were found but the LLE is clearly
+    negative (lle < -chaos bound): a negative exponent proves a periodic attractor, so missing
     repetition means a transient that is still converging (multiplier close to 1 in modulus near a
     bifurcation). It is applied to the last half of the points.
 ``K01_CHAOS_THRESHOLD = 0.5``
@@ -32,11 +37,21 @@ Named constants (module top) and why they have the values they have
     LLE is available (``sweep_labels`` without an ``lle`` variable, or ``lle`` = nan).
 ``MAX_PERIOD = 64``
     Largest period searched. Periods above it are reported as non-periodic.
+``CONTRACTION_SIGNIFICANCE = 3``, ``CONTRACTION_STEADINESS = 0.5``, ``CONTRACTION_MIN_POINTS = 16``,
+``CONTRACTION_FLOOR = 1e-10``
+    ``contraction``: a record is still contracting onto a period-q orbit when log |P_{k+q} - P_k| falls on a
+    line (geometric convergence at the orbit's multiplier), by at least 3 times its residual scatter over the
+    record, at the same rate (within 50 %) in both halves, fitted over >= 16 differences above 1e-10 of the
+    orbit scale (converged Poincare points agree to ~1e-12: heavy load, Omega = 2.05, 20000 periods).
+    Chaotic records scatter about a flat line (fall ~0.2 sigma over 256 points), a torus oscillates, a
+    record settling onto a period-2q orbit slows down; converging orbits with complex multipliers oscillate
+    about the line (sigma 0.3 - 0.8) while falling 2 - 6 over 256 periods (light load, b = 0.286, 0.45).
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -44,15 +59,24 @@ __all__ = [
     "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
     "IMPACT_STATES", "MOTION_KINDS",
     "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
-    "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "unresolved", "n_distinct",
-    "MARGINAL_EXTENSION",
+    "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "decision", "Decision", "unresolved",
+    "n_distinct", "contraction", "Contraction", "chaos_bound", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z",
+    "LLE_DEFAULT_ERROR", "CONTRACTION_SIGNIFICANCE", "CONTRACTION_STEADINESS", "CONTRACTION_MIN_POINTS",
+    "CONTRACTION_FLOOR",
 ]
 
-LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau
+LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau (a single estimate, error unknown)
+LLE_CHAOS_FLOOR = 0.002         # chaos bound with a measured error: floor + Z * error
+LLE_CHAOS_Z = 3.0
+LLE_DEFAULT_ERROR = (LLE_CHAOS_THRESHOLD - LLE_CHAOS_FLOOR) / LLE_CHAOS_Z
 PERIOD_RTOL = 1e-6              # detect_period: tol = atol + rtol*max(1, spread)
 PERIOD_RTOL_LOOSE = 1e-3        # classify: second try when lle < -LLE_CHAOS_THRESHOLD
 K01_CHAOS_THRESHOLD = 0.5       # 0-1 test split when no LLE is available
 MAX_PERIOD = 64
+CONTRACTION_SIGNIFICANCE = 3.0  # contraction: fall of log d >= 3 x its residual scatter
+CONTRACTION_STEADINESS = 0.5    # both halves fall at the same rate within 50 %
+CONTRACTION_MIN_POINTS = 16     # differences fitted at least
+CONTRACTION_FLOOR = 1e-10       # scaled differences below this: converged (round-off ~1e-12)
 ZERO_ONE_SEED = 20190101        # fixed seed of the random c values of the 0-1 test (reproducible K)
 
 IMPACT_STATES = ("none", "single-sided", "double-sided")
@@ -399,7 +423,7 @@ def zero_one_test(poincare_X, n_c=100, seed=ZERO_ONE_SEED, ncut=None):
 
 
 # ---------------------------------------------------------------------------------------------------------
-# Classification
+# Classification: the one labelling rule (``decision``; ``decide``, ``classify`` and ``sweep_labels`` call it)
 # ---------------------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Motion:
@@ -408,7 +432,9 @@ class Motion:
     kind: "periodic" | "quasi-periodic" | "chaotic" | "diverged"; period: smallest Poincare period (int)
     or None; impact: "none" | "single-sided" | "double-sided" (None when diverged); lle: largest Lyapunov
     exponent per unit tau (nan if unknown); Fk_min, Fk_max: extremes of the dynamic load (eq. 18);
-    K01: 0-1 test value (nan when not computed: it is computed only when no period was found).
+    K01: 0-1 test value (nan when not computed: it is computed only when no period was found);
+    rate: where the record was still converging to the period-``period`` orbit (``decision``), the fitted
+    contraction factor per mesh period of its Poincare sequence (nan otherwise).
     ``label``: "P5", "chaos", "quasi-periodic", "diverged".
     """
     kind: str
@@ -418,6 +444,7 @@ class Motion:
     Fk_min: float = math.nan
     Fk_max: float = math.nan
     K01: float = math.nan
+    rate: float = math.nan
 
     def __post_init__(self):
         if self.kind not in MOTION_KINDS:
@@ -435,66 +462,201 @@ class Motion:
             return "chaos"
         return self.kind
 
+    @property
+    def converging(self) -> bool:
+        """Whether the record was still contracting onto the orbit (the label is its limit)."""
+        return math.isfinite(self.rate)
 
-def decide(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
-           k01=True):
-    """decide(points, lle, lle_threshold=0.01, period_rtol=1e-6, max_period=64, k01=True) -> (kind, period, K01)
 
-    The labelling rule: motion kind, period and 0-1 test value from Poincare points and an LLE (nan =
-    unknown). The one rule used by ``classify``, ``sweep_labels`` and the scorecard. With ``k01=False`` the 0-1 test runs only where the rule needs it (no finite LLE);
-    K01 is then nan for a finite LLE, the kind and period are the same."""
+class Contraction(NamedTuple):
+    """Contraction(lag, rate, decay, sigma, points, contracting): the geometric fit of the lag differences of
+    a Poincare sequence (``contraction``). rate: fitted factor per mesh period (< 1: shrinking); decay: the
+    fitted fall of log d over the fitted points; sigma: residual standard deviation of log d about the line;
+    points: differences fitted; contracting: the rule's verdict."""
+    lag: int
+    rate: float
+    decay: float
+    sigma: float
+    points: int
+    contracting: bool
+
+
+def _line(y):
+    """Least-squares slope of y against its index, and the residual standard deviation."""
+    k = np.arange(y.size, dtype=float)
+    kc = k - k.mean()
+    yc = y - y.mean()
+    s = float(kc @ yc / (kc @ kc))
+    r = yc - s * kc
+    return s, float(np.sqrt(r @ r / max(1, y.size - 2)))
+
+
+def contraction(points, lag, floor=CONTRACTION_FLOOR) -> Contraction | None:
+    """contraction(points, lag, floor=CONTRACTION_FLOOR) -> Contraction or None
+
+    Whether a sequence of Poincare points (n, 2) is still contracting onto a period-``lag`` orbit. With
+    d_k = |(P_{k+lag} - P_k) / scale| (Euclidean norm, each column scaled by max(1, its spread), as in
+    ``detect_period``), a sequence converging to a period-``lag`` orbit with Floquet multiplier mu (of the
+    ``lag``-fold map) has d_k ~ C |mu|^(k/lag): log d_k falls on a line. Fitted (least squares) over the
+    leading stretch of d_k above ``floor`` (below it the points agree to round-off: converged), and
+    separately over its two halves. Contracting when the slope is negative, the fitted fall of log d over
+    the stretch is at least ``CONTRACTION_SIGNIFICANCE`` times the residual scatter about the line, and the
+    two halves fall at the same rate within ``CONTRACTION_STEADINESS`` (a sequence settling onto an orbit of
+    period ``2*lag`` has d_k -> a non-zero constant: its fall slows down). ``rate`` = exp(slope) per mesh
+    period = |mu|^(1/lag). None when fewer than ``CONTRACTION_MIN_POINTS`` differences lie above the floor."""
+    P = np.asarray(points, dtype=float)
+    if P.ndim == 1:
+        P = P[:, None]
+    lag = int(lag)
+    n = P.shape[0]
+    if lag < 1 or n - lag < CONTRACTION_MIN_POINTS or not np.all(np.isfinite(P)):
+        return None
+    scale = np.maximum(1.0, P.max(axis=0) - P.min(axis=0))
+    d = np.sqrt(np.sum(((P[lag:] - P[:-lag]) / scale) ** 2, axis=1))
+    below = np.flatnonzero(d <= floor)
+    m = int(below[0]) if below.size else d.size
+    if m < CONTRACTION_MIN_POINTS:
+        return None
+    y = np.log(d[:m])
+    s, sigma = _line(y)
+    h = m // 2
+    s1, _ = _line(y[:h])
+    s2, _ = _line(y[h:])
+    decay = -s * (m - 1)
+    ok = (s < 0 and s1 < 0 and s2 < 0 and decay >= CONTRACTION_SIGNIFICANCE * sigma
+          and abs(s1 - s2) <= CONTRACTION_STEADINESS * abs(s))
+    return Contraction(lag, math.exp(s), decay, sigma, m, bool(ok))
+
+
+def chaos_bound(lle_threshold=LLE_CHAOS_THRESHOLD, lle_error=math.nan) -> float:
+    """chaos_bound(lle_threshold=0.01, lle_error=nan) -> the exponent above which a motion is chaotic.
+
+    With a measured standard error of the exponent (``lle_error``: the spread of block estimates over
+    sqrt(blocks)), ``LLE_CHAOS_FLOOR + LLE_CHAOS_Z * lle_error``: positive beyond its own uncertainty and
+    above the floor that no periodic or quasi-periodic point reaches. Without it, ``lle_threshold``
+    (default LLE_CHAOS_THRESHOLD = LLE_CHAOS_FLOOR + LLE_CHAOS_Z * LLE_DEFAULT_ERROR: the same rule with the
+    typical error of one estimate over a few hundred periods)."""
+    e = float(lle_error) if lle_error is not None else math.nan
+    return LLE_CHAOS_FLOOR + LLE_CHAOS_Z * e if math.isfinite(e) else float(lle_threshold)
+
+
+class Decision(NamedTuple):
+    """Decision(kind, period, K01, rate, confirmed): the result of the labelling rule (``decision``).
+
+    kind, period, K01 as in ``Motion``; rate: the contraction factor per mesh period where the label is the
+    limit of a still-contracting record (nan otherwise); confirmed: True/False when ``multipliers`` were
+    given for a still-contracting record (the orbit they belong to is stable / is not), else None."""
+    kind: str
+    period: int | None
+    K01: float
+    rate: float = math.nan
+    confirmed: bool | None = None
+
+    @property
+    def label(self) -> str:
+        return Motion(self.kind, self.period).label if self.kind != "diverged" else "diverged"
+
+
+def _contracting_lag(pts, lags):
+    for q in lags:
+        c = contraction(pts, q)
+        if c is not None and c.contracting:
+            return c
+    return None
+
+
+def decision(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
+             k01=True, *, lle_error=math.nan, multipliers=None) -> Decision:
+    """decision(points, lle, lle_threshold=0.01, period_rtol=1e-6, max_period=64, k01=True, *,
+    lle_error=nan, multipliers=None) -> Decision
+
+    The labelling rule, from the Poincare points (n, 2) of a record, the largest Lyapunov exponent ``lle``
+    (nan = unknown) and, when measured, its standard error ``lle_error``:
+
+    1. chaotic if lle > ``chaos_bound(lle_threshold, lle_error)`` (a period found is kept, for the record);
+    2. p = ``detect_period`` (every point repeats after p within the tolerance);
+    3. still contracting: the smallest lag q (a proper divisor of p if p was found; any q <= max_period
+       otherwise) whose lag differences contract geometrically (``contraction``) makes the label Pq, the
+       orbit the record converges to. Next to a flip (multiplier near -1) a period-q orbit converges as
+       |mu|^n with |mu| -> 1 and its alternating points pass the period-2q test long before they agree
+       (heavy load, Omega = 2.05: mu = -0.99813, consecutive points 1e-2 apart after 500 periods,
+       1e-12 after 20000), so a still-contracting record is never called P2q;
+    4. otherwise p; if none and the exponent is clearly negative, a second try with PERIOD_RTOL_LOOSE on
+       the last half of the points; then quasi-periodic (|lle| within the bound: no period, no
+       contraction), or, without an exponent, the 0-1 test (K01 > K01_CHAOS_THRESHOLD: chaotic).
+
+    ``multipliers``: the Floquet multipliers of the period-``period`` orbit the record contracts onto (an
+    ``orbits.find_orbit`` result, or the eigenvalues of ``engine.monodromy`` over that period at the last
+    point; NaN: none found, the label stands unconfirmed): a stable orbit (all |mu| < 1) confirms the label;
+    an unstable one contradicts it, and the label falls back to p (if found), else quasi-periodic. ``decide`` returns (kind, period, K01) of this."""
     pts = np.asarray(points, dtype=float)
     pts = pts[np.all(np.isfinite(pts.reshape(pts.shape[0], -1)), axis=1)] if pts.size else pts
-    period = detect_period(pts, max_period=max_period, rtol=period_rtol) if len(pts) >= 2 else None
     lle = float(lle) if lle is not None else math.nan
-    if period is None and math.isfinite(lle) and lle < -lle_threshold and len(pts) >= 4:
+    bound = chaos_bound(lle_threshold, lle_error)
+    period = detect_period(pts, max_period=max_period, rtol=period_rtol) if len(pts) >= 2 else None
+    K = math.nan
+    if math.isfinite(lle) and lle > bound:
+        if period is None and k01 and len(pts) >= 20:
+            K = zero_one_test(pts)
+        return Decision("chaotic", period, K)
+    lags = ([q for q in range(1, period) if period % q == 0] if period is not None
+            else range(1, min(int(max_period), len(pts) // 2) + 1))
+    c = _contracting_lag(pts, lags) if len(pts) >= 2 else None
+    if c is not None:
+        if multipliers is None:
+            return Decision("periodic", c.lag, K, c.rate, None)
+        mu = np.abs(np.asarray(multipliers, dtype=complex))
+        if not (mu.size and np.all(np.isfinite(mu))):      # no orbit found: the label stands, unconfirmed
+            return Decision("periodic", c.lag, K, c.rate, None)
+        if float(mu.max()) < 1.0:
+            return Decision("periodic", c.lag, K, c.rate, True)
+        if period is not None:
+            return Decision("periodic", period, K, math.nan, False)
+        return Decision("quasi-periodic", None, K, math.nan, False)
+    if period is None and math.isfinite(lle) and lle < -bound and len(pts) >= 4:
         period = detect_period(pts[len(pts) // 2:], max_period=max_period, rtol=max(period_rtol,
                                                                                       PERIOD_RTOL_LOOSE))
-    K = math.nan
     if period is None and len(pts) >= 20 and (k01 or not math.isfinite(lle)):
         K = zero_one_test(pts)
-    if math.isfinite(lle):
-        if lle > lle_threshold:
-            return "chaotic", period, K
-        if period is not None:
-            return "periodic", period, K
-        return "quasi-periodic", None, K
-    # no LLE: the Poincare period decides, the 0-1 test splits the rest
     if period is not None:
-        return "periodic", period, K
+        return Decision("periodic", period, K)
+    if math.isfinite(lle):
+        return Decision("quasi-periodic", None, K)
     if math.isfinite(K) and K > K01_CHAOS_THRESHOLD:
-        return "chaotic", None, K
-    return "quasi-periodic", None, K
+        return Decision("chaotic", None, K)
+    return Decision("quasi-periodic", None, K)
 
 
-#: A point whose record leaves its motion unresolved (``unresolved``) is continued for this many times its
-#: transient and classified again by callers that can integrate (the scorecard): next to a period doubling
-#: the orbit converges too slowly for the first record, and at very low damping a periodic orbit's exponent
-#: (about -zeta) is itself inside the threshold band.
-MARGINAL_EXTENSION = 8
+def decide(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
+           k01=True, *, lle_error=math.nan, multipliers=None):
+    """decide(points, lle, lle_threshold=0.01, period_rtol=1e-6, max_period=64, k01=True, *, lle_error=nan,
+    multipliers=None) -> (kind, period, K01)
+
+    ``decision`` without the contraction rate. With ``k01=False`` the 0-1 test runs only where the rule needs
+    it (no finite LLE); K01 is then nan for a finite LLE, the kind and period are the same."""
+    d = decision(points, lle, lle_threshold, period_rtol, max_period, k01, lle_error=lle_error,
+                 multipliers=multipliers)
+    return d.kind, d.period, d.K01
 
 
 def unresolved(kind) -> bool:
-    """unresolved(kind) -> bool: True when ``decide`` could not tell a torus from a slowly converging
-    periodic orbit or weak chaos: no period found and |LLE| <= threshold ("quasi-periodic")."""
+    """unresolved(kind) -> bool: True for "quasi-periodic": no period, no contraction onto an orbit and an
+    exponent within the chaos bound (an invariant torus, or a record that leaves the motion open)."""
     return kind == "quasi-periodic"
 
 
 def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
-             max_period=MAX_PERIOD):
-    """Classify a ``Response`` into a ``Motion``.
+             max_period=MAX_PERIOD, *, lle_error=None, multipliers=None):
+    """Classify a ``Response`` into a ``Motion`` by the labelling rule (``decision``).
 
     * ``response.status != 0`` -> "diverged" (no period, no impact state).
-    * period = ``detect_period(response.poincare, max_period, rtol=period_rtol)``.
     * lle: the argument, else ``response.lle`` (a ``Response`` computes it with ``engine.largest_lyapunov``
-      from its final state on first access), per unit tau.
-    * periodic if a period is found and lle < lle_threshold; if none is found but lle < -lle_threshold (a
-      negative exponent proves a periodic attractor), a second try with rtol = PERIOD_RTOL_LOOSE on the
-      last half of the points catches a transient that is still converging;
-      chaotic if lle > lle_threshold (``Motion.period`` then keeps any period found, e.g. an unstable
-      orbit not yet left, for the record); quasi-periodic otherwise (no period, lle <= threshold: a torus
-      has lle = 0). Pass lle=float('nan') to skip the exponent: the period decides, then the 0-1 test
-      (K01 > K01_CHAOS_THRESHOLD -> chaotic).
+      from its final state on first access), per unit tau; lle_error: the argument, else
+      ``response.lle_error`` if the result has one, else unknown (then the bound is ``lle_threshold``).
+      Pass lle=float('nan') to skip the exponent: the period decides, then the 0-1 test.
+    * ``decision(response.poincare, lle, ...)``: chaotic above the chaos bound; the period of the points, or
+      the period of the orbit a still-contracting record converges to (``Motion.rate``); quasi-periodic
+      otherwise. ``multipliers`` (of that orbit) confirm a still-contracting record's label.
     * impact from ``impact_state(response)`` (integrator extremes x_min, x_max and params.b).
     """
     Fk_min = float(getattr(response, "Fk_min", math.nan))
@@ -506,9 +668,12 @@ def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=
         if lle is None:
             raise TypeError("classify: pass lle= (the largest Lyapunov exponent) for a result without .lle")
         lle = float(lle)
-    kind, period, K = decide(response.poincare, lle, lle_threshold, period_rtol, max_period)
+    if lle_error is None:
+        lle_error = getattr(response, "lle_error", math.nan)
+    d = decision(response.poincare, lle, lle_threshold, period_rtol, max_period, lle_error=lle_error,
+                 multipliers=multipliers)
     impact = impact_state(response)
-    return Motion(kind, period, impact, float(lle), Fk_min, Fk_max, K)
+    return Motion(d.kind, d.period, impact, float(lle), Fk_min, Fk_max, d.K01, d.rate)
 
 
 def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
@@ -518,11 +683,13 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
     ``ds`` has variables ``poincare_X``, ``poincare_V`` (dims (param, sample)), ``x_min``, ``x_max``,
     ``status`` (dim param), and the half backlash as a variable/coordinate ``b`` (when b is swept) or
     ``ds.attrs['b']``. ``param`` names the parameter dimension (default: the first dim of ``poincare_X``).
-    A variable ``lle`` (dim param), if present, is used as in ``classify``; without it the period decides
-    and the 0-1 test (K01 > K01_CHAOS_THRESHOLD) splits the non-periodic rows into chaos/quasi-periodic.
+    Variables ``lle`` and ``lle_error`` (dim param), if present, are used as in ``classify``; without an
+    ``lle`` the period (or the orbit a still-contracting record converges to) decides and the 0-1 test
+    (K01 > K01_CHAOS_THRESHOLD) splits the other rows into chaos/quasi-periodic. The rule is ``decision``.
 
     Returns an ``xarray.Dataset`` on the same parameter coordinate with ``period`` (int, 0 = none found),
-    ``label`` ("P2", "chaos", ...), ``kind``, ``impact`` ("n/a" for diverged rows) and ``K01``.
+    ``label`` ("P2", "chaos", ...), ``kind``, ``impact`` ("n/a" for diverged rows), ``K01`` and ``rate``
+    (the contraction factor per period of a still-contracting row, nan otherwise).
     """
     import xarray as xr
 
@@ -545,26 +712,28 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
     else:
         raise KeyError("sweep_labels: the dataset has neither a variable 'b' nor attrs['b']")
     lle = per_param("lle") if "lle" in ds.variables else np.full(n, math.nan)
+    lle_err = per_param("lle_error") if "lle_error" in ds.variables else np.full(n, math.nan)
 
     period = np.zeros(n, dtype=int)
     label = np.empty(n, dtype=object)
     kind = np.empty(n, dtype=object)
     impact = np.empty(n, dtype=object)
     K01 = np.full(n, math.nan)
+    rate = np.full(n, math.nan)
     for i in range(n):
         if int(status[i]) != 0:
             kind[i], label[i], impact[i] = "diverged", "diverged", "n/a"
             continue
         pts = np.column_stack([X[i], V[i]])
-        k, p, K = decide(pts, lle[i], lle_threshold, period_rtol, max_period)
-        m = Motion(k, p, None, float(lle[i]), K01=K)
-        kind[i], label[i], period[i], K01[i] = k, m.label, (p if k == "periodic" else 0), K
+        d = decision(pts, lle[i], lle_threshold, period_rtol, max_period, lle_error=lle_err[i])
+        kind[i], label[i], K01[i], rate[i] = d.kind, d.label, d.K01, d.rate
+        period[i] = d.period if d.kind == "periodic" else 0
         impact[i] = (impact_state(x_min[i], x_max[i], b[i])
                      if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
     coords = {dim: ds[dim].values} if dim in ds.coords else {}
     return xr.Dataset(
         {"period": (dim, period), "label": (dim, label.astype(str)), "kind": (dim, kind.astype(str)),
-         "impact": (dim, impact.astype(str)), "K01": (dim, K01)},
+         "impact": (dim, impact.astype(str)), "K01": (dim, K01), "rate": (dim, rate)},
         coords=coords,
         attrs={"lle_threshold": lle_threshold, "period_rtol": period_rtol, "max_period": max_period,
                "K01_threshold": K01_CHAOS_THRESHOLD},

@@ -67,7 +67,10 @@ def test_module_does_not_import_integrator_at_top_level():
 
 def test_named_constants():
     assert A.LLE_CHAOS_THRESHOLD == pytest.approx(0.01)
+    assert 0 < A.LLE_CHAOS_FLOOR < A.LLE_CHAOS_THRESHOLD and A.LLE_CHAOS_Z == 3
     assert 0 < A.PERIOD_RTOL < A.PERIOD_RTOL_LOOSE < 1
+    assert A.CONTRACTION_SIGNIFICANCE == 3 and A.CONTRACTION_STEADINESS == 0.5
+    assert A.CONTRACTION_MIN_POINTS == 16 and A.CONTRACTION_FLOOR == 1e-10
     assert A.MAX_PERIOD == 64
 
 
@@ -321,9 +324,91 @@ def test_classify_slow_transient_with_negative_lle_is_periodic():
     pts = periodic_points(2, 300, seed=4) + 0.5 * 0.97 ** n    # still converging: 0.97^150 ~ 1e-2
     assert detect_period(pts) is None
     m = classify(fake_response(pts), lle=-0.05)
-    assert m.label == "P2"
-    m = classify(fake_response(pts), lle=0.0)                  # lle ~ 0: no proof of periodicity
-    assert m.kind == "quasi-periodic"
+    assert m.label == "P2" and m.rate == pytest.approx(0.97, rel=1e-9)
+    m = classify(fake_response(pts), lle=0.0)                  # the points contract: the exponent is not needed
+    assert m.label == "P2" and m.converging
+
+
+# ----------------------------------------------------------------------------------------- the labelling rule
+def flip_transient(n=256, rho=0.998, amp=1e-4):
+    """A period-1 orbit approached through a multiplier -rho (next to a flip): the points alternate about the
+    fixed point and shrink by rho per period, the situation of heavy load, Omega = 2.05 (mu = -0.99813)."""
+    k = np.arange(n)[:, None]
+    return np.array([1.2, 0.3]) + amp * (-rho) ** k * np.array([1.0, 0.5])
+
+
+def test_a_still_contracting_record_is_not_called_p2():
+    pts = flip_transient()
+    assert detect_period(pts) == 2                             # lag-2 differences 4e-7 < the 1e-6 tolerance
+    d = A.decision(pts, lle=-0.0006)
+    assert (d.kind, d.period, d.label) == ("periodic", 1, "P1") and d.rate == pytest.approx(0.998, rel=1e-9)
+    c = A.contraction(pts, 1)
+    assert c.contracting and c.sigma < 1e-9 and c.decay == pytest.approx(-254 * np.log(0.998), rel=1e-9)
+    assert A.decide(pts, -0.0006) == ("periodic", 1, d.K01)
+    m = classify(fake_response(pts), lle=-0.0006)              # classify and sweep_labels: the same rule
+    assert m.label == "P1" and m.converging
+
+
+def test_true_period_two_and_converged_orbits_keep_their_period():
+    p2 = periodic_points(2, 256, seed=3)
+    assert A.decision(p2, lle=-0.05)[:2] == ("periodic", 2)
+    assert not math.isfinite(A.decision(p2, lle=-0.05).rate)   # nothing is contracting: lag-1 differences constant
+    c = A.contraction(p2, 1)
+    assert c is not None and not c.contracting
+    # settling onto a true P2 from a large transient: lag-1 differences tend to a non-zero constant (slowing
+    # fall), lag-2 differences contract: P2, not P1
+    k = np.arange(256)[:, None]
+    settling = p2 + 0.3 * 0.97 ** k * np.array([1.0, -0.4])
+    assert not A.contraction(settling, 1).contracting
+    assert A.decision(settling, lle=-0.01)[:2] == ("periodic", 2)
+    # converged to round-off within the record: the leading stretch is fitted, the tail is converged
+    tail = flip_transient(rho=0.8)
+    assert A.decision(tail, lle=-0.05)[:2] == ("periodic", 1)
+
+
+def test_complex_multipliers_converge_to_their_period():
+    """A period-3 orbit approached along a focus (complex multipliers of modulus 0.99 per period): the lag-3
+    differences fall on a line with an oscillation about it; lags 1, 2 do not contract."""
+    base = periodic_points(3, 300, seed=5)
+    k = np.arange(300)
+    dev = 0.2 * 0.99 ** k[:, None] * np.column_stack([np.cos(0.3 * k), 0.6 * np.sin(0.3 * k)])
+    pts = base + dev
+    assert detect_period(pts) is None
+    d = A.decision(pts, lle=-0.003)
+    assert d[:2] == ("periodic", 3) and d.rate == pytest.approx(0.99, abs=2e-3)
+    assert not A.contraction(pts, 1).contracting and not A.contraction(pts, 2).contracting
+
+
+def test_chaos_and_tori_do_not_contract():
+    for pts in (henon(512), quasi_periodic(512), np.column_stack([logistic(512), logistic(512, x0=0.4)])):
+        for q in range(1, 65):
+            c = A.contraction(pts, q)
+            assert c is None or not c.contracting, q
+    assert A.decision(quasi_periodic(512), lle=0.001)[0] == "quasi-periodic"
+
+
+def test_multipliers_confirm_or_contradict_a_converging_label():
+    pts = flip_transient()
+    ok = A.decision(pts, lle=-0.0006, multipliers=[-0.998 + 0j, -0.65 + 0j])
+    assert ok[:2] == ("periodic", 1) and ok.confirmed is True
+    bad = A.decision(pts, lle=-0.0006, multipliers=[-1.02, 0.3])    # an unstable P1: the tolerance period stands
+    assert bad[:2] == ("periodic", 2) and bad.confirmed is False and not math.isfinite(bad.rate)
+    unknown = A.decision(pts, lle=-0.0006, multipliers=[np.nan, np.nan])   # no orbit found: unconfirmed
+    assert unknown[:2] == ("periodic", 1) and unknown.confirmed is None
+    assert classify(fake_response(pts), lle=-0.0006, multipliers=[-1.02, 0.3]).label == "P2"
+
+
+def test_chaos_bound_uses_the_measured_error():
+    assert A.LLE_CHAOS_FLOOR + A.LLE_CHAOS_Z * A.LLE_DEFAULT_ERROR == pytest.approx(A.LLE_CHAOS_THRESHOLD)
+    assert A.chaos_bound() == A.LLE_CHAOS_THRESHOLD
+    assert A.chaos_bound(lle_error=0.001) == pytest.approx(0.005)
+    pts = henon(500)
+    assert A.decision(pts, 0.008)[0] == "quasi-periodic"                 # one estimate: 0.01 bound
+    assert A.decision(pts, 0.008, lle_error=0.001)[0] == "chaotic"       # 0.008 > 0.002 + 3 x 0.001
+    assert A.decision(pts, 0.011, lle_error=0.004)[0] == "quasi-periodic"   # 0.011 < 0.002 + 3 x 0.004
+    r = fake_response(pts)
+    r.lle_error = 0.001                                                   # a result that carries its error
+    assert classify(r, lle=0.008).label == "chaos"
 
 
 def test_classify_without_lle_uses_zero_one_test():

@@ -11,15 +11,23 @@ file; the same numbers were the recorded quick-mode summary of 01_validation.ipy
 (``scorecard: 47/59 statements matched (79.7%)``). An intended change of the score re-pins MATCHED and
 MISMATCHED in the same commit as the change, with the reason in the commit message.
 
+Re-pinned on branch ``trust`` (issue 11, items 3 and 4): 45/61. Two jump statements were added (J01, J02:
+both matched); ranges are judged on 21 interior points at >= 90 % (Z09 fails: 18/21), windows must be
+ordered and clean (B04, B13, B19, O09 fail), a still-contracting record is labelled by its limit orbit (B08
+now matches: P3 converging; Z07, B11 move further from the paper: their P4 was a converging P2), the chaos
+bound uses the exponent's spread (Z14 matches on an 81-value scan at both resolutions).
+
 The cache is turned off so that the pin is computed from the code under test, not read back from a file;
-the quick scorecard takes about 1.5 s uncached on the 2-core machine (numba kernels already compiled).
+the quick scorecard takes about 10 s uncached on the 2-core machine (numba kernels already compiled; the
+diagnosis runs every mismatch from other initial states, shifted values, a longer transient and other readings).
 """
 from gearlib import scorecard
 
 #: matched statements of the quick scorecard, out of all statements of paper_statements.csv
-MATCHED = 47
+MATCHED = 45
 #: ids of the statements the quick scorecard does not match
-MISMATCHED = {"B08", "B11", "B15", "B17", "B18", "O08", "O13", "O16", "O17", "Z07", "Z08", "Z14"}
+MISMATCHED = {"B04", "B09", "B11", "B13", "B15", "B17", "B18", "B19", "O08", "O09", "O13", "O16", "O17", "Z07",
+              "Z08", "Z09"}
 
 
 def test_quick_scorecard_is_pinned(monkeypatch):

@@ -12,7 +12,8 @@ import pytest
 
 from gearlib import engine
 from gearlib import scorecard as sc
-from gearlib.analysis import MARGINAL_EXTENSION
+from gearlib.analysis import classify
+from gearlib.integrate import simulate
 from gearlib.model import paper_params
 from gearlib.scorecard import batch as sc_batch
 from gearlib.scorecard import cache as sc_cache
@@ -49,7 +50,7 @@ def test_table_parses_with_required_fields(table):
     assert len(ids) == len(set(ids))
     assert {r["section"] for r in table} == set(sc_stmt.SECTIONS)
     assert {"light", "heavy"} <= {r["load"] for r in table}
-    assert {"motion", "impact", "model"} == {r["kind"] for r in table}
+    assert {"motion", "impact", "jump", "model"} == {r["kind"] for r in table}
 
 
 def test_table_holds_the_issue_examples(table):
@@ -82,7 +83,9 @@ def test_invalid_rows_raise(table, tmp_path):
 
 def test_values_of_each_check(table):
     o01, z11, o18 = by_id(table, "O01", "Z11", "O18")
-    assert sc_stmt.values(o01, TINY) == [sc_stmt.rounded(0.1 + 0.68 / 3), sc_stmt.rounded(0.1 + 2 * 0.68 / 3)]
+    # a range is judged on at least MIN_SCAN = 21 interior points whatever the resolution asks
+    assert sc_stmt.values(o01, TINY) == [sc_stmt.rounded(0.1 + 0.68 * k / 22) for k in range(1, 22)]
+    assert len(sc_stmt.values(o01, sc.PUBLICATION)) == 41
     assert sc_stmt.values(z11, TINY) == [0.19, 0.15, 0.068, 0.061, 0.05]
     sweep = sc_stmt.values(o18, sc.QUICK)
     assert len(sweep) == sc.QUICK.sweep_size(81) == 41 and sweep[0] == 0.2 and sweep[-1] == 2.2
@@ -157,22 +160,35 @@ def test_batch_deduplicates_and_groups_like_the_engine():
     assert st.label == "chaos" and st.lle > 0.01 and (st.x_min, st.x_max) == tuple(ref["extremes"][0, :2])
 
 
-def test_marginal_point_is_continued_not_called_a_torus(monkeypatch):
-    """Heavy load, Omega = 2.05 sits next to the P2 -> P1 period doubling: after 500 transient periods the
-    period-2 orbit has not converged to the period test's tolerance and its exponent is ~0, which reads
-    as a torus. The batch continues such points (MARGINAL_EXTENSION x transient) and finds the period; with
-    the continuation switched off the same point is called quasi-periodic."""
-    assert MARGINAL_EXTENSION == 8
+def test_flip_neighbourhood_is_labelled_by_one_rule_everywhere():
+    """Heavy load, Omega = 2.05 sits next to the P2 -> P1 flip: the period-1 orbit (multiplier -0.99813)
+    attracts so slowly that its alternating Poincare points pass the period-2 test (or none) long before they
+    agree. The batch, at both resolutions, and classify on the state command's run, label it P1 (still
+    converging, rate |mu| = 0.99813 per period), confirmed by the orbit's multipliers: no continuation, no
+    second rule."""
     spec = sc_batch.Spec(paper_params("heavy"), "Omega", 2.05)
-    b = sc_batch.Batch(sc.PUBLICATION)
-    key = b.want(spec)
-    b.run()
-    assert b.get(key).label == "P2"
-    monkeypatch.setattr(sc_batch, "unresolved", lambda kind: False)
-    b = sc_batch.Batch(sc.PUBLICATION)
-    key = b.want(spec)
-    b.run()
-    assert b.get(key).label == "quasi-periodic" and b.get(key).kind == "quasi-periodic"
+    for res in (sc.QUICK, sc.PUBLICATION):
+        b = sc_batch.Batch(res)
+        key = b.want(spec)
+        b.run()
+        st = b.get(key)
+        assert (st.label, st.confirmed) == ("P1", True) and st.rate == pytest.approx(0.998127, abs=2e-6)
+    m = classify(simulate(spec.params(), method="fast"))
+    assert m.label == "P1" and m.rate == pytest.approx(0.998127, abs=2e-6)
+
+
+def test_batch_exponent_has_its_spread():
+    """A non-periodic point carries the exponent as the mean of LLE_BLOCKS blocks and its standard error;
+    the weakly chaotic heavy-load window (zeta = 0.0097-0.0102, exponents ~0.01) is chaos by the bound
+    LLE_CHAOS_FLOOR + 3 x error at both resolutions."""
+    spec = sc_batch.Spec(paper_params("heavy"), "zeta", 0.01)
+    for res in (sc.QUICK, sc.PUBLICATION):
+        b = sc_batch.Batch(res)
+        key = b.want(spec)
+        b.run()
+        st = b.get(key)
+        assert st.label == "chaos" and 0.005 < st.lle < 0.02 and 0 < st.lle_error < 0.003
+        assert st.lle > 0.002 + 3 * st.lle_error
 
 
 # ----------------------------------------------------------------------------------------- evaluation
@@ -202,9 +218,9 @@ def test_wrong_statement_is_a_mismatch_with_a_cause(table):
     rows = sc.evaluate(resolution=TINY, statements=[wrong, wrong_impact])
     assert [r["match"] for r in rows] == [False, False]
     assert rows[0]["computed"] == "P1"
-    assert rows[0]["cause"].startswith("P3 reached neither from 8 other initial states nor within +-8% of "
-                                       "Omega=0.3 (seen: P1: 4)")
-    assert rows[1]["cause"].startswith("double-sided reached neither")
+    assert rows[0]["cause"].startswith("unexplained: the statement holds under none of: 8 other initial states; "
+                                       "scalings of the values by +-8%; 4 x the transient; the readings ")
+    assert rows[1]["cause"].startswith("unexplained: ") and rows[0]["evidence"] is None
     assert sc.summary(rows) == "scorecard: 0/2 statements matched (0.0%)"
     assert sc.evaluate(resolution=TINY, statements=[wrong], diagnose=False)[0]["cause"] == ""
 
@@ -216,10 +232,9 @@ def test_range_and_sweep_checks(table):
     missing = dict(has, id="T6", stated="P7", note="hand-written")
     rows = sc.evaluate(resolution=TINY, statements=[rng, never, has, missing])
     assert [r["match"] for r in rows] == [True, True, True, False]
-    assert rows[0]["computed"] == "P1 at all 2 interior points"
-    assert rows[2]["computed"] == "P1: 5 (of 5 values)"
-    assert re.fullmatch(r"P7: not found in \[\S+, 0\.8\] nor from 8 other initial states inside "
-                        r"\(note: hand-written\)", rows[3]["cause"])
+    assert rows[0]["computed"] == "P1 at 21/21 (100%) of the interior points (>= 90% needed)"
+    assert rows[2]["computed"] == "P1: 21 (of 21 values); P1 at 21/21 (100%)"
+    assert rows[3]["cause"].startswith("unexplained: ") and rows[3]["cause"].endswith(" (note: hand-written)")
 
 
 def test_fig5_ks_check_can_fail(table):
@@ -319,3 +334,78 @@ def test_identify_ranks_scores_and_best_reading(table):
     best = sc.best_reading(t)
     assert best["damping"] == "mean" and best["phi"] == 0.0
     assert json.loads(json.dumps(best)) == best
+
+
+# ----------------------------------------------------------------------------------------- the stricter rules
+def fake(label, impact="single-sided", ptp=1.0):
+    return sc_batch.State("periodic" if label.startswith("P") else "chaotic", label, impact, math.nan, 0.0, ptp)
+
+
+def test_range_needs_ninety_percent_of_a_dense_scan(table):
+    from gearlib.scorecard.judging import verdict
+    row = by_id(table, "Z09")[0]                                # zeta < 0.058: chaos
+    vals = sc_stmt.values(row, sc.QUICK)
+    assert len(vals) == 21
+    for n_bad, want in ((2, True), (3, False)):                  # 19/21 = 90.5 % holds, 18/21 = 85.7 % does not
+        pts = [fake("P2") if i < n_bad else fake("chaos") for i in range(21)]
+        computed, match, info = verdict(row, vals, pts)
+        assert match is want and f"{21 - n_bad}/21" in computed and len(info["fails"]) == n_bad
+
+
+def test_contains_needs_order_and_a_clean_window(table):
+    from gearlib.scorecard.judging import verdict
+    row = by_id(table, "B04")[0]                                # 0.2 < b < 0.22: P2 and P4
+    vals = sc_stmt.values(row, sc.QUICK)
+    n = len(vals)
+    clean = [fake("P2")] * (n // 2) + [fake("P4")] * (n - n // 2)
+    assert verdict(row, vals, clean)[1]
+    assert not verdict(row, vals, clean[::-1])[1]               # P4 before P2: not the stated order
+    dirty = clean[:2] + [fake("chaos")] * 3 + clean[5:]          # B04's old leniency: chaos inside the window
+    computed, match, _ = verdict(row, vals, dirty)
+    assert not match and f"P2 or P4 at {n - 3}/{n}" in computed
+    occurs = by_id(table, "Z14")[0]                              # 'occurs': one value is enough
+    zv = sc_stmt.values(occurs, sc.QUICK)
+    assert verdict(occurs, zv, [fake("P2")] * (len(zv) - 1) + [fake("chaos")])[1]
+    assert not verdict(occurs, zv, [fake("P2")] * len(zv))[1]
+
+
+def test_jump_is_the_largest_step_of_the_amplitude():
+    from gearlib.scorecard.judging import jump_of
+    vals = [0.5 + 0.01 * i for i in range(21)]
+    ptp = [0.3 + 0.002 * i for i in range(10)] + [1.3 + 0.002 * i for i in range(11)]
+    sweep = [(fake("P1", ptp=p), (0.0, 0.0)) for p in ptp]
+    j = jump_of(vals, sweep)
+    assert j["at"] == pytest.approx(0.595) and (j["before"], j["after"]) == ("P1", "P1") and j["index"] == 9
+    smooth = [(fake("P1", ptp=0.3 + 0.05 * i), (0.0, 0.0)) for i in range(21)]
+    assert jump_of(vals, smooth) is None                        # a steady rise is not a jump
+
+
+def test_the_paper_jumps_are_located_on_the_continuation(table):
+    rows = {r["id"]: r for r in sc.evaluate(quick=True, statements=by_id(table, "J01", "J02"))}
+    assert rows["J01"]["match"] and rows["J02"]["match"]
+    at = {k: float(re.search(r"jump at \w+=([0-9.]+) \(([-+0-9.]+)%", r["computed"]).group(1)) for k, r in rows.items()}
+    assert 0.58 < at["J01"] < 0.61 and 0.109 < at["J02"] < 0.115    # paper 0.61, 0.115 (from rest: 0.53 for J01)
+
+
+def test_numerics_is_a_setting_of_the_batch(monkeypatch):
+    """The integrator of a batch comes from Resolution.numerics; another integrator (here a stand-in module
+    for gearlib.baselines that runs the engine at 64 steps) is called with the batch's points and its labels
+    use the points and the 0-1 test (no tangent dynamics)."""
+    import sys
+    import types
+    calls = []
+
+    def plain_rk4(points, x0, v0, *, transient, periods, steps_per_period=256):
+        calls.append(steps_per_period)
+        return engine.run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=64)
+    monkeypatch.setitem(sys.modules, "gearlib.baselines", types.SimpleNamespace(plain_rk4=plain_rk4, rk45=None))
+    import gearlib
+    monkeypatch.setattr(gearlib, "baselines", sys.modules["gearlib.baselines"], raising=False)
+    res = sc.resolution(True, numerics=sc.Numerics("plain-rk4", steps_per_period=64))
+    b = sc_batch.Batch(res)
+    keys = [b.want(sc_batch.Spec(paper_params("light"), "Omega", om)) for om in (0.3, 1.5)]
+    b.run()
+    assert calls == [64]
+    assert b.get(keys[0]).label == "P1" and b.get(keys[1]).label == "chaos" and math.isnan(b.get(keys[1]).lle)
+    with pytest.raises(ValueError, match="numerics"):
+        sc.Numerics("ode23")

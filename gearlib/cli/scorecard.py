@@ -42,8 +42,11 @@ def scorecard_json(rows, statements, reading) -> dict:
     """scorecard_json(rows, statements, reading) -> {"matched", "total", "reading", "statements": [...]}
 
     ``rows`` from ``scorecard.evaluate``, ``statements`` the table they were evaluated from (for each row's
-    kind: motion, impact or model). Per statement: id, kind, stated, computed, match (bool), cause (None for
-    a match), evidence (None: not computed yet)."""
+    kind: motion, impact, jump or model). Per statement: id, kind, stated, computed, match (bool), cause (None
+    for a match; else '<cause>: <why>', the cause one of ``scorecard.CAUSES``), evidence (None, or
+    {"params": {"load", and every Params field that differs from paper_params(load)}, "x0", "v0", "motion"}:
+    ``python -m gearlib state`` with those parameters and that initial state reaches the stated motion, or
+    the stated impact state for an impact statement)."""
     from ..scorecard import score
 
     kind = {s["id"]: s["kind"] for s in statements}
@@ -51,7 +54,15 @@ def scorecard_json(rows, statements, reading) -> dict:
     return {"matched": matched, "total": total, "reading": dict(reading),
             "statements": [{"id": r["id"], "kind": kind[r["id"]], "stated": r["stated"], "computed": r["computed"],
                             "match": bool(r["match"]), "cause": None if r["match"] else r["cause"],
-                            "evidence": None} for r in rows]}
+                            "evidence": None if r["match"] else r.get("evidence")} for r in rows]}
+
+
+def state_command(evidence) -> list:
+    """state_command(evidence) -> the ``python -m gearlib state`` arguments that re-run an evidence point."""
+    args = ["state"]
+    for k, v in evidence["params"].items():
+        args += [f"--{k}", str(v)]
+    return args + ["--x0", repr(float(evidence["x0"])), "--v0", repr(float(evidence["v0"])), "--json"]
 
 
 def _setup_text(fields):

@@ -1,19 +1,21 @@
-"""The points every statement needs, de-duplicated and run through the engine in one batch per table group.
+"""The points every statement needs, de-duplicated and run in one batch per table group.
 
 A point is a ``Spec`` (the set-up's Params with the swept field replaced by a value) started from (x0, v0).
-``Batch.want`` collects points, ``Batch.run`` integrates the pending ones with ``engine.run_batch`` and
-``engine.lyapunov_many`` (one call per group of shared coefficient tables, ``engine.groups``; each group one
-``engine.Points``, validated at once, so no Params is built per point) and ``Batch.get`` returns a point's ``State``.
+``Batch.want`` collects points, ``Batch.run`` integrates the pending ones (one call per group of shared
+coefficient tables, ``engine.groups``; each group one ``engine.Points``, validated at once, so no Params is
+built per point) and ``Batch.get`` returns a point's ``State``. The integrator is a setting of the
+resolution (``Resolution.numerics``): gearlib's engine (``engine.run_batch``) by default, or one of the
+baselines (``gearlib.baselines``).
 
-The state of a point, from the paper's initial state X = X' = 0 (Secs. 3.2-3.4): Poincare points over
-``record`` periods after ``transient`` periods; the period by ``analysis.detect_period``; for a point without
-a period whose motion label is needed, the largest Lyapunov exponent (from the final state, over
-``lle_periods``) and the label by ``analysis.decide`` (the rule of ``classify`` / ``sweep_labels``); the
-impact state from the integrator's extremes (``analysis.impact_state``). A point ``decide`` leaves
-unresolved (``analysis.unresolved``: no period, |LLE| <= threshold) is continued for
-``analysis.MARGINAL_EXTENSION`` x transient periods and classified again, with an exponent averaged over
-MARGINAL_EXTENSION x ``lle_periods``: next to a period doubling the orbit converges too slowly for the first
-record, and at very low damping a periodic orbit's exponent (about -zeta) is inside the threshold band.
+The state of a point, from its initial state (the paper's X = X' = 0 unless the diagnosis asks for
+another): Poincare points over ``record`` periods after ``transient`` periods; for a point whose motion is
+needed and whose points do not repeat, the largest Lyapunov exponent from the final state, as the mean of
+``LLE_BLOCKS`` consecutive blocks of ``lle_periods / LLE_BLOCKS`` periods, and its standard error (block
+spread / sqrt(blocks)); the label by ``analysis.decision`` (the one rule of ``classify`` and
+``sweep_labels``); a label that is the limit of a still-contracting record is confirmed by the multipliers
+of that orbit (``orbit_multipliers``); the impact state from the integrator's extremes
+(``analysis.impact_state``). Under another integrator than gearlib's there is no tangent dynamics: the
+label uses the points and the 0-1 test.
 """
 from __future__ import annotations
 
@@ -23,14 +25,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..analysis import (MARGINAL_EXTENSION, MAX_PERIOD, PERIOD_RTOL, Motion, decide, detect_period, impact_state,
-                        unresolved)
-from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, run_batch
+from ..analysis import MAX_PERIOD, PERIOD_RTOL, decision, detect_period, impact_state
+from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, monodromy, run_batch
 from ..model import FLOAT_FIELDS, Params
 from ..validate import number
+from .settings import LLE_BLOCKS
 from .statements import loads, values
 
-__all__ = ["Spec", "State", "Batch", "SetupMemo", "point_spec", "fig5_specs", "request"]
+__all__ = ["Spec", "State", "Batch", "SetupMemo", "point_spec", "fig5_specs", "request", "orbit_multipliers",
+           "integrate"]
 
 
 class Spec(NamedTuple):
@@ -44,20 +47,29 @@ class Spec(NamedTuple):
     def __getattr__(self, f):
         return self.value if f == self.name else getattr(self.base, f)
 
+    def params(self) -> Params:
+        """The Params of the point."""
+        return self.base if self.name is None else self.base.replace(**{self.name: self.value})
+
 
 @dataclass(frozen=True)
 class State:
-    """State(kind, label, impact, lle, x_min, x_max): the computed state of one point.
+    """State(kind, label, impact, lle, x_min, x_max, lle_error=nan, rate=nan, confirmed=None)
 
-    kind: ``analysis.decide``'s kind, "diverged", or None when the motion was not needed (label "?");
-    label: "P3", "chaos", "quasi-periodic", "diverged" or "?"; impact: "none", "single-sided",
-    "double-sided" or "n/a" (diverged)."""
+    The computed state of one point. kind: ``analysis.decision``'s kind, "diverged", or None when the motion
+    was not needed (label "?"); label: "P3", "chaos", "quasi-periodic", "diverged" or "?"; impact: "none",
+    "single-sided", "double-sided" or "n/a" (diverged); lle, lle_error: the exponent and its standard error
+    (nan where not computed); rate: contraction factor per period where the label is the limit of a
+    still-contracting record; confirmed: the multiplier check of such a label (True / False), else None."""
     kind: str | None
     label: str
     impact: str
     lle: float
     x_min: float
     x_max: float
+    lle_error: float = math.nan
+    rate: float = math.nan
+    confirmed: bool | None = None
 
     @property
     def ptp(self):
@@ -106,11 +118,13 @@ def fig5_specs(base_of, setup) -> dict:
 
 def request(batch, row, setup) -> None:
     """request(batch, row, setup): want every point statement ``row`` is judged on (the motion label only for
-    motion statements; the Fig. 5a comparison integrates by itself, ``validation.compare_ks``)."""
+    motion statements; the Fig. 5a comparison and the jumps' continuation sweeps integrate by themselves)."""
     if row["check"] == "fig5":
         if row["stated"] != "equals K&S":
             for spec in fig5_specs(batch.base_of, setup).values():
                 batch.want(spec, motion=False)
+        return
+    if row["check"] == "jump":
         return
     for load in loads(row):
         for v in values(row, batch.res):
@@ -126,6 +140,55 @@ def _points(specs):
     return out
 
 
+def integrate(points, x0, v0, *, transient, periods, steps_per_period, numerics) -> dict:
+    """integrate(points, x0, v0, *, transient, periods, steps_per_period, numerics) -> ``engine.run_batch`` dict
+
+    One table group under the integrator ``numerics`` (a ``settings.Numerics``): gearlib's engine, or the
+    baselines of ``gearlib.baselines`` (``rk45``, ``plain_rk4``), which return the same keys."""
+    if numerics.method == "gearlib":
+        return run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
+    try:
+        from .. import baselines
+    except ImportError as exc:      # the baselines module is written on branch engine (issue 11)
+        raise RuntimeError(f"numerics {numerics.text!r} needs gearlib.baselines ({exc})") from None
+    if numerics.method == "rk45":
+        return baselines.rk45(points, x0, v0, transient=transient, periods=periods, rtol=numerics.rtol,
+                              atol=numerics.atol)
+    return baselines.plain_rk4(points, x0, v0, transient=transient, periods=periods,
+                               steps_per_period=numerics.steps_per_period)
+
+
+def _orbits_module():
+    try:
+        from .. import orbits
+    except ImportError:             # the periodic-orbit tools are written on branch beyond (issue 11)
+        return None
+    return orbits if hasattr(orbits, "find_orbits") else None
+
+
+def orbit_multipliers(points, period, x0, v0, *, steps_per_period) -> np.ndarray:
+    """orbit_multipliers(points, period, x0, v0, *, steps_per_period) -> (P, 2) complex
+
+    The Floquet multipliers of the period-``period`` orbit near (x0[i], v0[i]) of every point of a Points
+    batch: with ``gearlib.orbits``, those of the orbit Newton converges to from there (``find_orbits``; NaN
+    where it does not converge); without it, the eigenvalues of the monodromy matrix over ``period``
+    periods at (x0, v0) itself (``engine.monodromy``), which differ from the orbit's by O(distance to the
+    orbit). Used to confirm a label that is the limit of a still-contracting record (``analysis.decision``)."""
+    P = len(points)
+    out = np.full((P, 2), np.nan + 0j)
+    orbits = _orbits_module()
+    if orbits is not None:
+        for i, orb in enumerate(orbits.find_orbits(points, int(period), x0, v0, steps_per_period=steps_per_period)):
+            if orb.converged:
+                out[i] = orb.multipliers
+        return out
+    _, M, status = monodromy(points, x0, v0, periods=int(period), steps_per_period=steps_per_period)
+    for i in range(P):
+        if status[i] == 0 and np.all(np.isfinite(M[i])):
+            out[i] = np.linalg.eigvals(M[i])
+    return out
+
+
 class Batch:
     """Batch(res, base_of=None): points collected by ``want``, integrated by ``run``, read by ``get``.
 
@@ -136,6 +199,7 @@ class Batch:
         self.base_of = base_of if base_of is not None else SetupMemo()
         self.done = {}
         self.pending = {}
+        self.sweeps = {}
 
     def want(self, spec, x0=0.0, v0=0.0, motion=True):
         """want(spec, x0=0.0, v0=0.0, motion=True) -> key: the point is computed by the next ``run`` unless
@@ -152,7 +216,7 @@ class Batch:
         return self.done[key]
 
     def run(self) -> None:
-        """Integrate every pending point, then continue the unresolved ones (``analysis.unresolved``)."""
+        """Integrate every pending point and label it."""
         if not self.pending:
             return
         keys = list(self.pending)
@@ -160,51 +224,118 @@ class Batch:
         self.pending = {}
         X0 = np.array([k[1] for k in keys])
         V0 = np.array([k[2] for k in keys])
-        states, final = self._classify(keys, X0, V0, need_motion, self.res.transient, self.res.lle_periods)
-        self.done.update(zip(keys, states))
-        idx = [i for i, k in enumerate(keys) if unresolved(self.done[k].kind)]
-        if idx:
-            again, _ = self._classify([keys[i] for i in idx], final[idx, 0], final[idx, 1], [True] * len(idx),
-                                      MARGINAL_EXTENSION * self.res.transient,
-                                      MARGINAL_EXTENSION * self.res.lle_periods)
-            for i, st in zip(idx, again):
-                if st.label != "diverged":   # else keep the first classification
-                    self.done[keys[i]] = st
+        self.done.update(zip(keys, self._classify(keys, X0, V0, need_motion)))
 
-    def _classify(self, keys, X0, V0, need_motion, transient, lle_periods):
-        """One pass from (X0, V0): ``transient`` periods, ``res.record`` recorded. Returns (states, final)."""
-        S, P = self.res.steps_per_period, len(keys)
+    def _exponents(self, tables, todo, final):
+        """Block exponents of the points ``todo`` from their final states: (mean, standard error)."""
+        P = len(todo)
+        lle, err = np.full(P, np.nan), np.full(P, np.nan)
+        B = LLE_BLOCKS
+        per = max(1, self.res.lle_periods // B)
+        S = self.res.steps_per_period
+        for pts, idx in tables:
+            sel = np.flatnonzero(todo[idx])
+            if not sel.size:
+                continue
+            sub = pts.take(sel)
+            x, v = final[idx[sel], 0].copy(), final[idx[sel], 1].copy()
+            blocks = np.empty((B, sel.size))
+            for j in range(B):
+                blocks[j] = lyapunov_many(sub, x, v, transient=0, periods=per, steps_per_period=S)
+                if j < B - 1:
+                    r = run_batch(sub, x, v, transient=per - 1, periods=1, steps_per_period=S)
+                    x, v = r["final"][:, 0].copy(), r["final"][:, 1].copy()
+            ok = np.all(np.isfinite(blocks), axis=0)
+            lle[idx[sel]] = np.where(ok, blocks.mean(axis=0), np.nan)
+            err[idx[sel]] = np.where(ok, blocks.std(axis=0, ddof=1) / math.sqrt(B), np.nan)
+        return lle, err
+
+    def _classify(self, keys, X0, V0, need_motion):
+        """One pass from (X0, V0): ``transient`` periods, ``res.record`` recorded. Returns the states."""
+        res = self.res
+        P = len(keys)
         tables = _points([k[0] for k in keys])
-        out = {"poincare_X": np.empty((P, self.res.record)), "poincare_V": np.empty((P, self.res.record)),
+        out = {"poincare_X": np.empty((P, res.record)), "poincare_V": np.empty((P, res.record)),
                "extremes": np.empty((P, 4)), "status": np.empty(P, np.int64), "final": np.empty((P, 2))}
         for pts, idx in tables:
-            r = run_batch(pts, X0[idx], V0[idx], transient=transient, periods=self.res.record, steps_per_period=S)
+            r = integrate(pts, X0[idx], V0[idx], transient=res.transient, periods=res.record,
+                          steps_per_period=res.steps_per_period, numerics=res.numerics)
             for name, a in out.items():
                 a[idx] = r[name]
+        return self._label([k[0] for k in keys], tables, out, need_motion)
+
+    def continuation(self, specs, x0=0.0, v0=0.0) -> list:
+        """continuation(specs, x0=0.0, v0=0.0) -> [(State, (x, v)), ...]: the points in order, the first from
+        (x0, v0), each next one from the previous one's final state (path following; after a diverged point
+        the path restarts from (x0, v0)); (x, v) is the state each point started from. Memoised."""
+        key = (tuple(specs), float(x0), float(v0))
+        if key in self.sweeps:
+            return self.sweeps[key]
+        res = self.res
+        P = len(specs)
+        out = {"poincare_X": np.empty((P, res.record)), "poincare_V": np.empty((P, res.record)),
+               "extremes": np.empty((P, 4)), "status": np.empty(P, np.int64), "final": np.empty((P, 2))}
+        starts = np.empty((P, 2))
+        x, v = float(x0), float(v0)
+        for i, spec in enumerate(specs):
+            (pts, _), = _points([spec])
+            starts[i] = (x, v)
+            r = integrate(pts, np.array([x]), np.array([v]), transient=res.transient, periods=res.record,
+                          steps_per_period=res.steps_per_period, numerics=res.numerics)
+            for name, a in out.items():
+                a[i] = r[name][0]
+            x, v = (float(r["final"][0, 0]), float(r["final"][0, 1])) if r["status"][0] == 0 else (x0, v0)
+        states = self._label(list(specs), _points(list(specs)), out, [True] * P)
+        self.sweeps[key] = [(st, (float(a), float(b))) for st, (a, b) in zip(states, starts)]
+        return self.sweeps[key]
+
+    def _label(self, specs, tables, out, need_motion):
+        """The states of integrated points (``out``: the run_batch arrays, in the order of ``specs``)."""
+        res = self.res
+        P = len(specs)
         pX, pV, ext, status = out["poincare_X"], out["poincare_V"], out["extremes"], out["status"]
-        period = [None if status[i] != 0 else
-                  detect_period(np.column_stack([pX[i], pV[i]]), max_period=MAX_PERIOD, rtol=PERIOD_RTOL)
+        pts_of = [np.column_stack([pX[i], pV[i]]) for i in range(P)]
+        ok = np.array([status[i] == 0 and np.all(np.isfinite(ext[i, :2])) for i in range(P)], dtype=bool)
+        period = [detect_period(pts_of[i], max_period=MAX_PERIOD, rtol=PERIOD_RTOL) if ok[i] else None
                   for i in range(P)]
-        lle = np.full(P, np.nan)
-        todo = np.array([status[i] == 0 and period[i] is None and need_motion[i] for i in range(P)], dtype=bool)
-        for pts, idx in tables:
-            sel = todo[idx]
-            if sel.any():
-                fin = out["final"][idx[sel]]
-                lle[idx[sel]] = lyapunov_many(pts.take(np.flatnonzero(sel)), fin[:, 0], fin[:, 1], transient=0,
-                                              periods=lle_periods, steps_per_period=S)
+        todo = np.array([ok[i] and period[i] is None and need_motion[i] for i in range(P)], dtype=bool)
+        if res.numerics.method == "gearlib":
+            lle, err = self._exponents(tables, todo, out["final"])
+        else:
+            lle, err = np.full(P, np.nan), np.full(P, np.nan)
+        dec = [decision(pts_of[i], lle[i], lle_error=err[i], k01=False)
+               if ok[i] and (need_motion[i] or period[i] is not None) else None for i in range(P)]
+        self._confirm(tables, dec, pts_of, lle, err)
         states = []
-        for i, spec in enumerate(k[0] for k in keys):
-            if status[i] != 0 or not np.all(np.isfinite(ext[i, :2])):
+        for i, spec in enumerate(specs):
+            if not ok[i]:
                 states.append(_DIVERGED)
                 continue
-            if period[i] is not None:
-                kind, label = "periodic", f"P{period[i]}"
-            elif need_motion[i]:
-                kind, per, _ = decide(np.column_stack([pX[i], pV[i]]), lle[i], k01=False)
-                label = Motion(kind, per).label
+            imp = str(impact_state(ext[i, 0], ext[i, 1], spec.b))
+            d = dec[i]
+            if d is None:
+                states.append(State(None, "?", imp, math.nan, float(ext[i, 0]), float(ext[i, 1])))
             else:
-                kind, label = None, "?"
-            imp = impact_state(ext[i, 0], ext[i, 1], spec.b)
-            states.append(State(kind, label, str(imp), float(lle[i]), float(ext[i, 0]), float(ext[i, 1])))
-        return states, out["final"]
+                states.append(State(d.kind, d.label, imp, float(lle[i]), float(ext[i, 0]), float(ext[i, 1]),
+                                    float(err[i]), float(d.rate), d.confirmed))
+        return states
+
+    def _confirm(self, tables, dec, pts_of, lle, err):
+        """Confirm every label that is the limit of a still-contracting record by its orbit's multipliers
+        (``orbit_multipliers`` from the last Poincare point), in one call per table group and period."""
+        if self.res.numerics.method != "gearlib":
+            return
+        for pts, idx in tables:
+            by_period = {}
+            for j, i in enumerate(idx):
+                d = dec[i]
+                if d is not None and math.isfinite(d.rate):
+                    by_period.setdefault(d.period, []).append(j)
+            for q, js in by_period.items():
+                js = np.asarray(js)
+                last = np.array([pts_of[idx[j]][-1] for j in js])
+                mult = orbit_multipliers(pts.take(js), q, last[:, 0], last[:, 1],
+                                         steps_per_period=self.res.steps_per_period)
+                for j, m in zip(js, mult):
+                    i = idx[j]
+                    dec[i] = decision(pts_of[i], lle[i], lle_error=err[i], k01=False, multipliers=m)

@@ -1,238 +1,397 @@
-"""Diagnosis: the likely cause of each mismatch, as one line.
+"""Diagnosis: the cause of every mismatch, one of ``CAUSES``, with evidence that re-runs.
 
-``plan(batch, long_batch, row, setup, info)`` returns a small object per mismatched statement. Building it
-wants the diagnostic points (in ``batch``, or in ``long_batch``, the batch with ``LONG_TRANSIENT_FACTOR``
-times the transient); after both batches have run, its ``cause()`` writes the line. What is looked for:
+Each alternative below gives other computed states for the statement's values; the statement's own rule
+(``judging.verdict``, ``judging.jump_of``, the Fig. 5 comparison) is applied to them again, and the first
+alternative under which the statement holds names the cause (in the order of ``CAUSES``):
 
-* a failing point value (``StateCause``): a longer transient from rest (slow convergence), the other
-  ``INITIAL_STATES`` (a coexisting attractor), a +-``SCAN_HALF_WIDTH`` scan (a shifted window);
-  a failing range: a scan of the range (a shifted boundary); weak chaos (0 < LLE < threshold) and tori
-  (LLE ~ 0) are named;
-* a stated state that does not occur (``ContainsCause``): a widened range and other initial states inside;
-* Fig. 5 (``KsCause``, ``Fig5OrderCause``): the damping reading, the order over ``FIG5_OMEGAS``;
-* a count or a comparison (``WindowsCause``, ``CompareCause``): the numbers.
+``coexisting-attractor``  the stated motion is reached at the stated parameters from another initial state
+                          (``INITIAL_STATES``): at each failing value, an initial state whose motion is a
+                          stated one replaces the state from rest;
+``shifted-window``        the statement holds on its values scaled by (1 + d), |d| <= ``SCAN_HALF_WIDTH``
+                          (the nearest scaling: a window shifted by d); a jump located outside the tolerance;
+``numerics``              the statement holds under other integration settings: ``LONG_TRANSIENT_FACTOR`` x
+                          the transient, or one of the paper's likely integrators (``LIKELY_NUMERICS``, with
+                          ``gearlib.baselines``);
+``reading``               the statement holds under a named alternative reading of the paper (``READINGS``;
+                          for a jump, the diagram computed from rest at every value or by a backward
+                          continuation; for Fig. 5b, another operating point);
+``unexplained``           none of these.
+
+Evidence (``evidence``): the point (every Params field that differs from ``paper_params(load)``, and the load),
+the initial state and the stated state reached there (the motion label; the impact state for an impact
+statement). For ``coexisting-attractor``, ``shifted-window`` and ``reading`` it is checked before it is given:
+``reproduce`` runs it exactly as ``python -m gearlib state`` does (``simulate(..., method="fast")`` with the
+engine's TRANSIENT, PERIODS, STEPS_PER_PERIOD and ``analysis.classify``), and the next candidate is tried when
+that does not reach the stated state. ``numerics`` evidence names the point; its integrator is in the text.
 """
 from __future__ import annotations
 
+import dataclasses
+import math
+from functools import lru_cache
+
 import numpy as np
 
-from ..analysis import LLE_CHAOS_THRESHOLD, MAX_PERIOD
-from .batch import Spec, fig5_specs, point_spec
-from .judging import counts, matches, short, span_text
-from .settings import FIG5_OMEGAS, INITIAL_STATES, SCAN_HALF_WIDTH
+from ..model import paper_params
+from .batch import Batch, Spec, fig5_specs, point_spec
+from .judging import jump_of, matches, present, span_text, verdict
+from .settings import (CAUSES, FIG5_OMEGAS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
+                       LONG_TRANSIENT_FACTOR, SCAN_HALF_WIDTH)
 from .statements import fmt, loads, rounded, tokens, values
 
-__all__ = ["plan", "KsCause", "Fig5OrderCause", "CompareCause", "WindowsCause", "ContainsCause", "StateCause"]
+__all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence", "reading_setups",
+           "baselines_available"]
+
+#: Named alternative readings of the paper tried for the ``reading`` cause: Params fields applied to both
+#: loads, or under "heavy" to the heavy load only.
+READINGS = {
+    "friction 'dissipative' (the physical sign of eq. 6)": {"friction": "dissipative"},
+    "heavy load as a heavier load (heavy Fm = 0.4, Fa = 0.2)": {"heavy": {"Fm": 0.4, "Fa": 0.2}},
+    "damping 'constant' (2 zeta X')": {"damping": "constant"},
+    "stiffness 'rectangular'": {"stiffness": "rectangular"},
+    "stiffness 'fourier' (K&S 1991 form)": {"stiffness": "fourier"},
+    "excitation phase phi = pi/2 (the sine of e(t))": {"phi": 0.5 * math.pi},
+}
+#: Relative scalings d tried for a ``shifted-window`` of a range-like statement (a point uses the finer
+#: ``Resolution.scan_points`` grid over the same +-SCAN_HALF_WIDTH).
+RANGE_SHIFTS = 17
 
 
-class _Cause:
-    """Base: keeps the batches, the statement, its set-up and the judging's ``info``; ``request()`` wants the
-    diagnostic points (nothing by default), ``cause()`` writes the line once the batches have run."""
+def baselines_available() -> bool:
+    """Whether ``gearlib.baselines`` (the paper's likely integrators, branch engine) can be imported."""
+    try:
+        from .. import baselines  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
-    def __init__(self, batch, long_batch, row, setup, info):
-        self.batch, self.long_batch, self.row, self.setup, self.info = batch, long_batch, row, setup, info
-        self.res = batch.res
+
+def reading_setups(setup) -> dict:
+    """reading_setups(setup) -> {name: setup function}: ``setup`` under each of ``READINGS`` (those that change
+    nothing for this set-up are left out)."""
+    out = {}
+    for name, fields in READINGS.items():
+        heavy = fields.get("heavy", {})
+        both = {k: v for k, v in fields.items() if k != "heavy"}
+
+        def alt(load, _both=both, _heavy=heavy, **changes):
+            p = setup(load)
+            p = p.replace(**_both) if _both else p
+            if load == "heavy" and _heavy:
+                p = p.replace(**_heavy)
+            return p.replace(**changes) if changes else p
+        if any(alt(load) != setup(load) for load in ("light", "heavy")):
+            out[name] = alt
+    return out
+
+
+@lru_cache(maxsize=512)
+def reproduce(params, x0=0.0, v0=0.0):
+    """reproduce(params, x0=0.0, v0=0.0) -> analysis.Motion: the point as ``python -m gearlib state`` runs it
+    (``cli.state.state_report``: fast kernel, engine TRANSIENT, PERIODS, STEPS_PER_PERIOD, ``classify``)."""
+    from ..analysis import classify
+    from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
+    from ..integrate import simulate
+    r = simulate(params, TRANSIENT, PERIODS, method="fast", x0=float(x0), v0=float(v0),
+                 steps_per_period=STEPS_PER_PERIOD)
+    return classify(r)
+
+
+def _jsonable(v):
+    if isinstance(v, (bool, int, float, str)) or v is None:
+        return v
+    return dataclasses.asdict(v)
+
+
+def evidence(params, load, x0, v0, state) -> dict:
+    """evidence(params, load, x0, v0, state) -> {"params": {...}, "x0", "v0", "motion"}: ``params`` holds
+    the load and every Params field that differs from ``paper_params(load)``."""
+    ref = paper_params(load)
+    diff = {f.name: _jsonable(getattr(params, f.name)) for f in dataclasses.fields(params)
+            if getattr(params, f.name) != getattr(ref, f.name)}
+    return {"params": {"load": load, **diff}, "x0": float(x0), "v0": float(v0), "motion": state}
+
+
+class Context:
+    """Context(batch, setups, diagnose_numerics=True): the batches the diagnosis of one evaluation runs on:
+    the evaluation's ``batch``, a batch with LONG_TRANSIENT_FACTOR x the transient, one batch per likely
+    numerics (when ``gearlib.baselines`` is there) and the reading set-ups of every set-up."""
+
+    def __init__(self, batch, setups=(), diagnose_numerics=True):
+        self.batch = batch
+        res = batch.res
+        self.long_batch = Batch(dataclasses.replace(res, transient=LONG_TRANSIENT_FACTOR * res.transient),
+                                batch.base_of)
+        self.numerics = {}
+        if diagnose_numerics and res.numerics.method == "gearlib" and baselines_available():
+            self.numerics = {n: Batch(dataclasses.replace(res, numerics=n), batch.base_of) for n in LIKELY_NUMERICS}
+        self.readings = {id(s): reading_setups(s) for s in setups}
+
+    def run(self):
+        for b in (self.batch, self.long_batch, *self.numerics.values()):
+            b.run()
+
+
+class Diagnosis:
+    """Diagnosis(ctx, row, setup, info): the diagnostic points of one mismatch are wanted at creation; after
+    ``ctx.run()``, ``finish()`` returns (cause text, evidence or None); the text starts with the cause."""
+
+    def __init__(self, ctx, row, setup, info):
+        self.ctx, self.row, self.setup, self.info = ctx, row, setup, info
+        self.batch = ctx.batch
+        self.res = self.batch.res
+        self.load = loads(row)[0]
+        self.motion = row["kind"] in ("motion", "jump")
+        self.readings = ctx.readings.get(id(setup)) or reading_setups(setup)
+        self.vals = values(row, self.res)
+        self.chk = row["check"]
         self.request()
 
+    # ------------------------------------------------------------------ helpers
+    def spec(self, v, setup=None, load=None) -> Spec:
+        return point_spec(self.batch.base_of, setup or self.setup, self.row, load or self.load, v)
+
+    def want(self, batch, v, x0=0.0, v0=0.0, setup=None, load=None):
+        return batch.want(self.spec(v, setup, load), x0, v0, motion=self.motion)
+
+    def states(self, batch, vals, setup=None, load=None):
+        return [batch.get(self.want(batch, v, setup=setup, load=load)) for v in vals]
+
+    def shifts(self):
+        n = self.res.scan_points if self.chk == "point" else RANGE_SHIFTS
+        d = np.linspace(-SCAN_HALF_WIDTH, SCAN_HALF_WIDTH, n)
+        return sorted((x for x in d if abs(x) > 1e-12), key=lambda x: (abs(x), x))
+
+    def shifted(self, d):
+        return [rounded(v * (1 + d)) for v in self.vals]
+
+    def stated_text(self, st):
+        return st.impact if self.row["kind"] == "impact" else st.label
+
+    def verified(self, candidates):
+        """The first candidate (params, x0, v0) that ``reproduce`` takes to a stated state: evidence or None."""
+        for params, x0, v0 in candidates:
+            m = reproduce(params, x0, v0)
+            if m.kind != "diverged" and matches(self.row, m):
+                return evidence(params, self.load, x0, v0, m.impact if self.row["kind"] == "impact" else m.label)
+        return None
+
+    # ------------------------------------------------------------------ what is computed
     def request(self):
-        pass
+        row, chk, b = self.row, self.chk, self.batch
+        self.state_check = chk in ("point", "range", "all", "contains", "occurs", "windows", "compare")
+        if self.state_check and chk not in ("windows", "compare"):
+            fails = [v for v, _ in self.info.get("fails", [])] or list(self.vals)
+            self.fail_vals = fails
+            starts = self.vals if chk in ("contains", "occurs") else fails   # a missing state may start anywhere
+            self.start_keys = {v: [self.want(b, v, x0, v0) for x0, v0 in INITIAL_STATES] for v in starts}
+            for d in self.shifts():
+                for v in self.shifted(d):
+                    self.want(b, v)
+        if self.state_check:
+            for bb in (self.ctx.long_batch, *self.ctx.numerics.values()):
+                for load in (("light", "heavy") if chk == "compare" else (self.load,)):
+                    for v in self.vals:
+                        self.want(bb, v, load=load)
+            for alt in self.readings.values():
+                for load in (("light", "heavy") if chk == "compare" else (self.load,)):
+                    for v in self.vals:
+                        self.want(b, v, setup=alt, load=load)
+        elif chk == "jump":
+            for v in self.vals:                          # the diagram from rest at every value (a reading)
+                self.want(b, v)
+        elif chk == "fig5" and row["stated"] != "equals K&S":
+            specs = fig5_specs(b.base_of, self.setup)
+            self.fig5_grid = {om: {k: b.want(Spec(s.base, "Omega", rounded(om)), motion=True)
+                                   for k, s in specs.items()} for om in FIG5_OMEGAS}
+            for alt in self.readings.values():
+                for s in fig5_specs(b.base_of, alt).values():
+                    b.want(s, motion=False)
+            for bb in (self.ctx.long_batch, *self.ctx.numerics.values()):
+                for s in specs.values():
+                    bb.want(s, motion=False)
 
-    def spec(self, v) -> Spec:
-        """The point of the statement's (first) load at value ``v`` of its swept field."""
-        return point_spec(self.batch.base_of, self.setup, self.row, loads(self.row)[0], v)
+    def _judge(self, vals, pts, pts_heavy=None):
+        return verdict(self.row, vals, pts, pts_heavy)[1]
 
-    def state(self, key, batch=None):
-        return (batch or self.batch).get(key)
-
-
-class KsCause(_Cause):
-    """Fig. 5a: mu = 0 is not Kahraman & Singh (1991); with the 'paper' damping reading it cannot be."""
-
-    def cause(self):
-        rel = self.info["ks"]["rel"]
-        if self.setup("light").damping == "paper":
-            return ("damping reading 'paper' (2 zeta (eta1 + eta2) X', eq. 17 as printed) is 4 zeta X' at "
-                    f"mu = 0, not K&S's 2 zeta X' (difference {rel:.2g} of peak-to-peak)")
-        return f"difference {rel:.2g} of peak-to-peak: the mu = 0 model is not the K&S form"
-
-
-class Fig5OrderCause(_Cause):
-    """Fig. 5b: the peak-to-peak order X > P or P > Y at the other ``FIG5_OMEGAS`` (light load)."""
-
-    def request(self):
-        specs = fig5_specs(self.batch.base_of, self.setup)
-        self.grid = {om: {k: self.batch.want(Spec(s.base, "Omega", rounded(om)), motion=False)
-                          for k, s in specs.items()} for om in FIG5_OMEGAS}
-
-    def cause(self):
-        a, b = ("X", "P") if self.row["stated"] == "X > P" else ("P", "Y")
-        hold = [om for om in FIG5_OMEGAS if self.state(self.grid[om][a]).ptp > self.state(self.grid[om][b]).ptp]
-        d = self.info["ptp"]
-        return (f"friction changes the peak-to-peak by only {(d[a] - d[b]) / d[b]:+.2%} at the nominal set-up; "
-                f"{a} > {b} holds at {len(hold)}/{len(FIG5_OMEGAS)} of Omega = "
-                f"{', '.join(fmt(o) for o in FIG5_OMEGAS)} (light): the order depends on the unprinted "
-                "Fig. 5 operating point")
-
-
-class CompareCause(_Cause):
-    """Sec. 3.2: chaos is not more frequent under light load."""
-
-    def cause(self):
-        fr = self.info["frac"]
-        return f"chaos is not more frequent under light load ({fr['light']:.0%} vs {fr['heavy']:.0%} of the sweep)"
-
-
-class WindowsCause(_Cause):
-    """Conclusion: fewer separate chaos windows than stated, at the sweep's step."""
-
-    def cause(self):
-        row = self.row
-        step = (row["hi"] - row["lo"]) / (self.res.sweep_size(row["n"]) - 1)
-        return (f"only {len(self.info['windows'])} separate chaos windows at a step of {step:.3g} (stated at "
-                f"least {row['stated']})")
-
-
-class ContainsCause(_Cause):
-    """A stated state that occurs nowhere in the sweep: looked for in the range widened by half its width on
-    both sides, and from ``INITIAL_STATES`` at 5 values inside."""
-
-    def request(self):
-        lo, hi = self.row["lo"], self.row["hi"]
-        w = 0.5 * (hi - lo)
-        self.wide = [rounded(v) for v in np.linspace(lo - w, hi + w, 2 * self.res.sweep_size(self.row["n"])) if v > 0]
-        self.wide_keys = [self.batch.want(self.spec(v), motion=True) for v in self.wide]
-        self.probes = [rounded(v) for v in np.linspace(lo, hi, 7)[1:-1]]
-        self.probe_keys = {v: [self.batch.want(self.spec(v), x0, v0, motion=True) for x0, v0 in INITIAL_STATES]
-                           for v in self.probes}
-
-    def _one(self, tok):
-        row, param = self.row, self.row["param"]
-        fake = dict(row, stated=tok)
-        hit_w = [v for v, k in zip(self.wide, self.wide_keys) if matches(fake, self.state(k))]
-        hit_p = [(v, s) for v in self.probes for s, k in zip(INITIAL_STATES, self.probe_keys[v])
-                 if matches(fake, self.state(k))]
-        if hit_p:
-            v, s = hit_p[0]
-            return (f"{tok}: coexisting attractor, reached at {span_text(param, [v])} from "
-                    f"(x0,v0)=({fmt(s[0])},{fmt(s[1])})")
-        if hit_w:
-            near = min(hit_w, key=lambda x: min(abs(x - row["lo"]), abs(x - row["hi"])))
-            return f"{tok}: found just outside the range, at {span_text(param, [near])}"
-        return (f"{tok}: not found in [{fmt(self.wide[0])}, {fmt(self.wide[-1])}] nor from "
-                f"{len(INITIAL_STATES)} other initial states inside")
-
-    def cause(self):
-        return "; ".join(self._one(tok) for tok in self.info["missing"])
-
-
-class StateCause(_Cause):
-    """A point, range or sweep statement failing at some values. At the first three failing values: the
-    other ``INITIAL_STATES`` and a longer transient; a single point value is also scanned over
-    +-``SCAN_HALF_WIDTH``, a range over ``res.range_scan`` values."""
-
-    def request(self):
-        row, motion = self.row, self.row["kind"] == "motion"
-        self.fails = self.info["fails"]
-        self.fail_vals = [v for v, _ in self.fails][:3]
-        self.start_keys = {v: [self.batch.want(self.spec(v), x0, v0, motion=motion) for x0, v0 in INITIAL_STATES]
-                           for v in self.fail_vals}
-        self.long_keys = {v: self.long_batch.want(self.spec(v), motion=motion) for v in self.fail_vals}
-        self.single = row["check"] == "point" and len(row["value"]) == 1
-        if self.single:
-            v0 = row["value"][0]
-            self.scan = [rounded(v0 * (1 + d)) for d in np.linspace(-SCAN_HALF_WIDTH, SCAN_HALF_WIDTH,
-                                                                    self.res.scan_points) if abs(d) > 1e-12]
-        elif row["check"] == "range":
-            self.scan = [rounded(v) for v in np.linspace(row["lo"], row["hi"], self.res.range_scan)]
-        else:
-            self.scan = []
-        self.scan_keys = [self.batch.want(self.spec(v), motion=motion) for v in self.scan]
-
+    # ------------------------------------------------------------------ the causes
     def coexisting(self):
-        """[(value, initial states reaching the stated state)] at the failing values."""
-        out = []
-        for v in self.fail_vals:
-            hits = [s for s, k in zip(INITIAL_STATES, self.start_keys[v]) if matches(self.row, self.state(k))]
-            if hits:
-                out.append((v, hits))
-        return out
+        """Per failing value, an initial state reaching a stated state replaces the state from rest; returns
+        (cause text, evidence) if the statement then holds and a replacement reproduces."""
+        rest = self.states(self.batch, self.vals)
+        alt, used = list(rest), []
+        toks = tokens(self.row["stated"]) if self.row["kind"] == "motion" else ()
+        for i, v in enumerate(self.vals):
+            if v not in self.start_keys or matches(self.row, alt[i]):
+                continue
+            for (x0, v0), k in zip(INITIAL_STATES, self.start_keys[v]):
+                st = self.batch.get(k)
+                if st.label != "diverged" and matches(self.row, st):
+                    alt[i] = st
+                    used.append((v, x0, v0, st))
+                    break
+        if self.chk == "contains":                      # a missing listed state, from another initial state
+            seen = set().union(*(present(p) for p in alt))
+            for tok in (t for t in toks if t not in seen):
+                for i, v in enumerate(self.vals):
+                    hit = next(((x0, v0, self.batch.get(k)) for (x0, v0), k in
+                                zip(INITIAL_STATES, self.start_keys.get(v, ())) if tok in present(self.batch.get(k))),
+                               None)
+                    if hit:
+                        alt[i] = hit[2]
+                        used.append((v, hit[0], hit[1], hit[2]))
+                        break
+        if not used or not self._judge(self.vals, alt):
+            return None
+        ev = self.verified([(self.spec(v).params(), x0, v0) for v, x0, v0, _ in used])
+        if ev is None:
+            return None
+        param = self.row["param"]
+        where = "; ".join(f"{self.stated_text(st)} at {param}={fmt(v)} from (x0,v0)=({fmt(x0)},{fmt(v0)})"
+                          for v, x0, v0, st in used[:3]) + (f"; +{len(used) - 3} more" if len(used) > 3 else "")
+        return f"{len(used)} failing value(s) reach a stated state from other initial states: {where}", ev
 
-    def slow(self):
-        """The failing values where the stated state is reached after the longer transient (from rest)."""
-        return [v for v in self.fail_vals if matches(self.row, self.state(self.long_keys[v], self.long_batch))]
+    def shifted_window(self):
+        """The statement on its values scaled by (1 + d), nearest d first."""
+        param = self.row["param"]
+        for d in self.shifts():
+            vals = self.shifted(d)
+            pts = self.states(self.batch, vals)
+            if not self._judge(vals, pts):
+                continue
+            ok = [(v, p) for v, p in zip(vals, pts) if matches(self.row, p)]
+            ref = self.fail_vals[0] if self.fail_vals else self.vals[0]
+            ok.sort(key=lambda vp: abs(vp[0] - ref * (1 + d)))
+            ev = self.verified([(self.spec(v).params(), 0.0, 0.0) for v, _ in ok[:6]])
+            if ev is None:
+                continue
+            if self.chk == "point" and len(self.vals) == 1:
+                txt = f"{self.row['stated']} at {param}={fmt(vals[0])} ({d:+.1%}) from rest"
+            else:
+                txt = (f"the statement holds on its values scaled by {1 + d:.3f} ({d:+.1%}: "
+                       f"{span_text(param, vals)})")
+            return txt, ev
+        return None
 
-    def weak(self):
-        """Remark for a failing point read as quasi-periodic (no period, LLE below the chaos threshold)."""
-        w = [(v, p) for v, p in self.fails if p.label == "quasi-periodic"]
-        if self.row["kind"] != "motion" or not w:
-            return ""
-        (v, p), param = w[0], self.row["param"]
-        if "chaos" in tokens(self.row["stated"]) and p.lle > 0:
-            return (f"; at {param}={fmt(v)} weakly chaotic: 0 < LLE = {p.lle:.3f} < threshold "
-                    f"{LLE_CHAOS_THRESHOLD:g} (read as quasi-periodic)")
-        return (f"; at {param}={fmt(v)} no period up to {MAX_PERIOD} and LLE = {p.lle:.3f} ~ 0: a torus "
-                "(quasi-periodic), neither periodic nor chaotic")
+    def numerics(self):
+        alts = [(f"{LONG_TRANSIENT_FACTOR} x the transient ({self.ctx.long_batch.res.transient} periods) from rest",
+                 self.ctx.long_batch)]
+        alts += [(n.text, b) for n, b in self.ctx.numerics.items()]
+        for text, b in alts:
+            if self.chk == "compare":
+                ok = self._judge(self.vals, self.states(b, self.vals, load="light"),
+                                 self.states(b, self.vals, load="heavy"))
+                pts = self.states(b, self.vals, load="light")
+            else:
+                pts = self.states(b, self.vals)
+                ok = self._judge(self.vals, pts)
+            if ok:
+                hit = next(((v, p) for v, p in zip(self.vals, pts) if matches(self.row, p)), (self.vals[0], pts[0]))
+                return (f"the statement holds under {text}",
+                        evidence(self.spec(hit[0]).params(), self.load, 0.0, 0.0, self.stated_text(hit[1])))
+        return None
 
-    def cause(self):
-        co, sl = self.coexisting(), self.slow()
-        return (self._single_cause(co, sl) if self.single else self._many_cause(co, sl)) + self.weak()
+    def reading(self):
+        for name, alt in self.readings.items():
+            if self.chk == "compare":
+                ok = self._judge(self.vals, self.states(self.batch, self.vals, setup=alt, load="light"),
+                                 self.states(self.batch, self.vals, setup=alt, load="heavy"))
+                pts = self.states(self.batch, self.vals, setup=alt, load="light")
+            else:
+                pts = self.states(self.batch, self.vals, setup=alt)
+                ok = self._judge(self.vals, pts)
+            if not ok:
+                continue
+            cand = [(self.spec(v, setup=alt).params(), 0.0, 0.0) for v, p in zip(self.vals, pts)
+                    if matches(self.row, p)][:6]
+            ev = self.verified(cand) if self.chk not in ("windows", "compare") else (
+                evidence(cand[0][0], self.load, 0.0, 0.0, self.stated_text(pts[0])) if cand else None)
+            if ev is not None or self.chk in ("windows", "compare"):
+                return f"the statement holds under the reading {name}", ev
+        return None
 
-    def _single_cause(self, co, sl):
-        row, param, stated = self.row, self.row["param"], self.row["stated"]
-        got = short(row, self.fails[0][1])
-        if sl:
-            return (f"slow transient: {stated} after {self.long_batch.res.transient} transient periods from rest "
-                    f"({got} after {self.res.transient})")
-        if co:
-            hits = co[0][1]
-            return (f"coexisting attractor: {stated} reached from (x0,v0)=({fmt(hits[0][0])},{fmt(hits[0][1])}) "
-                    f"({len(hits)}/{len(INITIAL_STATES)} other initial states); from rest: {got}")
+    # ------------------------------------------------------------------ jumps, Fig. 5
+    def _jump_cause(self):
+        row, param = self.row, self.row["param"]
+        j = self.info.get("jump")
         v0 = row["value"][0]
-        hit = [v for v, k in zip(self.scan, self.scan_keys) if matches(row, self.state(k))]
-        if hit:
-            near = min(hit, key=lambda x: (abs(x - v0), x))
-            return (f"{stated} found nearby, at {param}={fmt(near)} ({(near - v0) / v0:+.1%}) instead; at "
-                    f"{fmt(v0)}: {got}")
-        seen = counts([short(row, self.state(k)) for k in self.scan_keys])
-        return (f"{stated} reached neither from {len(INITIAL_STATES)} other initial states nor within "
-                f"+-{SCAN_HALF_WIDTH:.0%} of {param}={fmt(v0)} (seen: {seen})")
+        if j is not None and self.info.get("motion_ok"):
+            sweep = self.info["sweep"]
+            st, start = sweep[j["index"] + 1]
+            cand = [(self.spec(j["hi"]).params(), start[0], start[1])]
+            ev = self.verified(cand)
+            if ev is not None:
+                return "shifted-window", (f"the continuation's jump is at {param}={fmt(j['at'])} "
+                                          f"({self.info['shift']:+.1%} from {fmt(v0)}; tolerance "
+                                          f"+-{JUMP_TOLERANCE:.0%})"), ev
+        alts = {"the diagram from rest at every value (the paper's initial state X = X' = 0)":
+                [(s, (0.0, 0.0)) for s in self.states(self.batch, self.vals)]}
+        back = self.batch.continuation([self.spec(v) for v in self.vals[::-1]])[::-1]
+        alts["a backward continuation (decreasing the parameter)"] = back
+        for name, sweep in alts.items():
+            jj = jump_of(self.vals, sweep)
+            if jj is None or abs(jj["at"] - v0) > JUMP_TOLERANCE * abs(v0) or jj["before"] != jj["after"]:
+                continue
+            side = jj["index"] if name.startswith("a backward") else jj["index"] + 1
+            st, start = sweep[side]
+            ev = self.verified([(self.spec(self.vals[side]).params(), start[0], start[1])])
+            return "reading", (f"under {name} the jump is at {param}={fmt(jj['at'])} "
+                               f"({(jj['at'] - v0) / v0:+.1%})"), ev
+        txt = ("no jump in the continuation sweep" if j is None else
+               f"the continuation's jump is at {param}={fmt(j['at'])} ({j['before']} -> {j['after']})")
+        return "unexplained", txt + ", and none within the tolerance from rest or backward", None
 
-    def _many_cause(self, co, sl):
-        row, param, stated = self.row, self.row["param"], self.row["stated"]
-        if row["check"] == "range":
-            pts = [self.state(k) for k in self.scan_keys]
-            ok = [matches(row, p) for p in pts]
-            bad = [v for v, o in zip(self.scan, ok) if not o]
-            bad_states = sorted({short(row, p) for p, o in zip(pts, ok) if not o})
-            shifted = bad and (bad[0] == self.scan[0] or bad[-1] == self.scan[-1])
-            parts = [f"{stated} at {sum(ok)}/{len(self.scan)} values of a {len(self.scan)}-point scan; fails at "
-                     f"{len(bad)} in {span_text(param, bad) if bad else 'none'} ({', '.join(bad_states) or '-'})"
-                     + (": boundary shifted" if shifted else "")]
-        elif row["check"] == "all":
-            bad = [v for v, _ in self.fails]
-            parts = [f"fails at {len(bad)}/{len(values(row, self.res))} values, {span_text(param, bad)} "
-                     f"({counts([short(row, p) for _, p in self.fails])})"]
-        else:  # a list of point values
-            parts = ["fails at " + ", ".join(f"{param}={fmt(v)} ({short(row, p)})" for v, p in self.fails)]
-        t_long = self.long_batch.res.transient
-        if sl:
-            parts.append(f"slow transient: {stated} after {t_long} transient periods at "
-                         + ", ".join(f"{param}={fmt(v)}" for v in sl))
-        if co:
-            parts.append("coexisting attractor: " + "; ".join(
-                f"{stated} at {param}={fmt(v)} from (x0,v0)=({fmt(h[0][0])},{fmt(h[0][1])})" for v, h in co))
-        elif not sl:
-            parts.append(f"not reached from {len(INITIAL_STATES)} other initial states nor after {t_long} "
-                         "transient periods at " + ", ".join(fmt(v) for v in self.fail_vals))
-        return "; ".join(parts)
+    def _fig5_cause(self):
+        row = self.row
+        if row["stated"] == "equals K&S":
+            worst = max(self.info["ks"].values(), key=lambda d: d["rel"])
+            if self.setup("light").damping == "paper":
+                return "reading", (f"damping reading 'paper' (2 zeta (eta1 + eta2) X', eq. 17 as printed) is "
+                                   f"4 zeta X' at mu = 0, not K&S's 2 zeta X' (difference {worst['rel']:.2g} of "
+                                   "peak-to-peak); the reading 'mean' gives 2 zeta X'"), None
+            return "unexplained", f"difference {worst['rel']:.2g} of peak-to-peak", None
+        a, b = ("X", "P") if row["stated"] == "X > P" else ("P", "Y")
+        for om in FIG5_OMEGAS:
+            g = self.fig5_grid[om]
+            sa, sb = self.batch.get(g[a]), self.batch.get(g[b])
+            if sa.ptp > sb.ptp:
+                p = fig5_specs(self.batch.base_of, self.setup)["X"].base.replace(Omega=rounded(om))
+                ev = evidence(p, "light", 0.0, 0.0, self.batch.get(g["X"]).label)
+                return "reading", (f"{a} > {b} at the Fig. 5 operating point Omega = {fmt(om)} "
+                                   f"({(sa.ptp - sb.ptp) / sb.ptp:+.2%}); Fig. 5's operating point is not printed"), ev
+        for name, alt in self.readings.items():
+            pts = {k: self.batch.get((s, 0.0, 0.0)) for k, s in fig5_specs(self.batch.base_of, alt).items()}
+            if pts[a].ptp > pts[b].ptp:
+                return "reading", f"{a} > {b} under the reading {name}", None
+        d = self.info["ptp"]
+        return "unexplained", (f"{a} <= {b} ({(d[a] - d[b]) / d[b]:+.2%}) at the nominal set-up and at Omega = "
+                               f"{', '.join(fmt(o) for o in FIG5_OMEGAS)}"), None
 
+    def finish(self):
+        """(cause text 'category: why', evidence dict or None) once the batches have run."""
+        if self.chk == "jump":
+            cat, txt, ev = self._jump_cause()
+        elif self.chk == "fig5":
+            cat, txt, ev = self._fig5_cause()
+        else:
+            cat, txt, ev = "unexplained", None, None
+            tries = ([] if self.chk in ("windows", "compare") else
+                     [("coexisting-attractor", self.coexisting), ("shifted-window", self.shifted_window)])
+            tries += [("numerics", self.numerics), ("reading", self.reading)]
+            for name, fn in tries:
+                out = fn()
+                if out is not None:
+                    cat, (txt, ev) = name, out
+                    break
+            if txt is None:
+                txt = self._unexplained_text()
+        assert cat in CAUSES
+        return f"{cat}: {txt}", ev
 
-def plan(batch, long_batch, row, setup, info):
-    """plan(batch, long_batch, row, setup, info) -> an object whose ``cause()`` is the one-line cause of the
-    mismatch of ``row`` (its diagnostic points are wanted now; run both batches before calling it)."""
-    chk = row["check"]
-    if chk == "fig5":
-        cls = KsCause if row["stated"] == "equals K&S" else Fig5OrderCause
-    else:
-        cls = {"compare": CompareCause, "windows": WindowsCause, "contains": ContainsCause}.get(chk, StateCause)
-    return cls(batch, long_batch, row, setup, info)
+    def _unexplained_text(self):
+        tried = [f"{len(INITIAL_STATES)} other initial states" if self.chk not in ("windows", "compare") else None,
+                 f"scalings of the values by +-{SCAN_HALF_WIDTH:.0%}" if self.chk not in ("windows", "compare")
+                 else None, f"{LONG_TRANSIENT_FACTOR} x the transient",
+                 "the likely numerics" if self.ctx.numerics else None,
+                 f"the readings {', '.join(self.readings)}" if self.readings else None]
+        return "the statement holds under none of: " + "; ".join(t for t in tried if t)

@@ -1,35 +1,36 @@
-"""Evaluation: every statement for one or several set-ups -> one row per statement (computed, match, cause).
+"""Evaluation: every statement for one or several set-ups -> one row per statement (computed, match, cause,
+evidence).
 
 The order of work: every statement of every set-up wants its points (``batch.request``), one batch run
 (``Batch.run``: one kernel call per group of shared coefficient tables, all set-ups together), judging
-(``judging.judge``), then for the mismatches the diagnostic points (``diagnosis.plan``) in a second run of
-the same batch and of the batch with ``LONG_TRANSIENT_FACTOR`` times the transient, and the causes. The
-rows of the default set-up are cached on disk (``cache``). Everything is deterministic: the same set-up and
-resolution give the same rows and the same text.
+(``judging.judge``), then for the mismatches the diagnostic points (``diagnosis.Diagnosis``: other initial
+states, shifted values, a longer transient, the likely numerics, the alternative readings) in a second run,
+and the causes with their evidence. The rows of the default set-up are cached on disk (``cache``).
+Everything is deterministic: the same set-up and resolution give the same rows and the same text.
 """
 from __future__ import annotations
-
-import dataclasses
 
 from ..model import paper_params
 from . import cache, statements as _table
 from .batch import Batch, SetupMemo, request
-from .diagnosis import plan
+from .diagnosis import Context, Diagnosis
 from .judging import judge
-from .settings import LONG_TRANSIENT_FACTOR, resolve
+from .settings import resolve
 from .statements import load_statements, validate_row
 
 __all__ = ["evaluate", "evaluate_many", "ROW_FIELDS"]
 
-#: The keys of every row, in order.
-ROW_FIELDS = ("id", "section", "figure", "load", "param", "statement", "stated", "computed", "match", "cause",
-              "note", "quote")
+#: The keys of every row, in order. ``cause``: '' for a match, else '<one of settings.CAUSES>: <why>';
+#: ``evidence``: None, or {"params": {...}, "x0", "v0", "motion"} (``diagnosis.evidence``).
+ROW_FIELDS = ("id", "section", "figure", "load", "kind", "param", "statement", "stated", "computed", "match",
+              "cause", "evidence", "note", "quote")
 
 
 def _row(row, computed, match):
     return {"id": row["id"], "section": row["section"], "figure": row["figure"], "load": row["load"],
-            "param": row["param"], "statement": row["statement"], "stated": row["stated"], "computed": computed,
-            "match": bool(match), "cause": "", "note": row["note"], "quote": row["quote"]}
+            "kind": row["kind"], "param": row["param"], "statement": row["statement"], "stated": row["stated"],
+            "computed": computed, "match": bool(match), "cause": "", "evidence": None, "note": row["note"],
+            "quote": row["quote"]}
 
 
 def evaluate_many(setups, quick=False, *, resolution=None, statements=None, diagnose=True) -> list:
@@ -45,25 +46,26 @@ def evaluate_many(setups, quick=False, *, resolution=None, statements=None, diag
     setups = [paper_params if s is None else s for s in setups]
     memo = SetupMemo()
     batch = Batch(res, memo)
-    long_batch = Batch(dataclasses.replace(res, transient=LONG_TRANSIENT_FACTOR * res.transient), memo)
     for setup in setups:
         for row in stmts:
             request(batch, row, setup)
     batch.run()
     out, plans = [], []
+    ctx = Context(batch, setups) if diagnose else None
     for setup in setups:
         rows = []
         for row in stmts:
             computed, match, info = judge(batch, row, setup)
             rows.append(_row(row, computed, match))
             if not match and diagnose:
-                plans.append((rows[-1], plan(batch, long_batch, row, setup, info)))
+                plans.append((rows[-1], Diagnosis(ctx, row, setup, info)))
         out.append(rows)
     if plans:
-        batch.run()
-        long_batch.run()
+        ctx.run()
         for r, p in plans:
-            r["cause"] = p.cause() + (f" (note: {r['note']})" if r["note"] else "")
+            cause, ev = p.finish()
+            r["cause"] = cause + (f" (note: {r['note']})" if r["note"] else "")
+            r["evidence"] = ev
     return out
 
 
@@ -75,9 +77,10 @@ def evaluate(setup=None, quick=False, *, resolution=None, statements=None, diagn
     section set-up, whose swept field (Omega, zeta or b) the scorecard replaces by each checked value; mu
     and the Fig. 5 variants (friction="none" / "ref29") go through ``setup(load, **changes)``. At publication
     resolution (``PUBLICATION``) or ``quick`` (``QUICK``), or an explicit ``resolution``.
-    Returns one dict per statement (keys ``ROW_FIELDS``): id, section, figure, load, param, statement,
-    stated, computed, match (bool), cause (one line for every mismatch when ``diagnose``; '' for matches),
-    note (hand-written remark from the table, appended to the cause), quote. Deterministic."""
+    Returns one dict per statement (keys ``ROW_FIELDS``): id, section, figure, load, kind, param, statement,
+    stated, computed, match (bool), cause (for every mismatch when ``diagnose``: '<cause>: <why>', the cause
+    one of ``CAUSES``, with the table's note appended; '' for matches), evidence (a point that reproduces the
+    stated state, or None), note, quote. Deterministic."""
     default = setup is None and statements is None
     key = cache.cache_key(resolve(quick, resolution), diagnose, _table.DATA_PATH) if default else None
     rows = cache.load(key)

@@ -1,4 +1,5 @@
-"""How finely the scorecard computes: the ``Resolution`` of an evaluation and the constants of the diagnosis.
+"""How finely and how the scorecard computes: the ``Resolution`` of an evaluation, its ``Numerics`` (the
+integrator of every batch) and the constants of the judging and the diagnosis.
 
 ``PUBLICATION`` is the notebooks' default, ``QUICK`` the reduced resolution of CI and of the parameter
 identification; ``resolution(quick, **changes)`` is one of them with some fields changed.
@@ -8,39 +9,90 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-__all__ = ["Resolution", "PUBLICATION", "QUICK", "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH",
-           "LONG_TRANSIENT_FACTOR", "KS_REL_TOL", "FIG5_OMEGAS"]
+from ..validate import choice
+
+__all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
+           "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
+           "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "JUMP_TOLERANCE", "JUMP_FACTOR",
+           "JUMP_MIN_STEP", "CAUSES"]
+
+#: Integrators a batch can run on: gearlib's engine (phase-aligned RK4 with located crossings, the
+#: default), scipy ``solve_ivp`` RK45 (``baselines.rk45``) and a plain fixed-step RK4 on a uniform grid
+#: that ignores the stiffness jumps (``baselines.plain_rk4``).
+NUMERICS_METHODS = ("gearlib", "rk45", "plain-rk4")
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Numerics(method="gearlib", rtol=None, atol=None, steps_per_period=None)
+
+    The integrator of a batch (``NUMERICS_METHODS``): "gearlib" uses ``Resolution.steps_per_period``;
+    "rk45" its ``rtol``/``atol``; "plain-rk4" its own ``steps_per_period`` (uniform steps). A batch under
+    another integrator than gearlib's has no tangent dynamics: its labels use the Poincare points and the
+    0-1 test (``analysis.decision`` without an exponent)."""
+    method: str = "gearlib"
+    rtol: float | None = None
+    atol: float | None = None
+    steps_per_period: int | None = None
+
+    def __post_init__(self):
+        choice("method", self.method, NUMERICS_METHODS, "numerics")
+
+    @property
+    def text(self) -> str:
+        if self.method == "rk45":
+            return f"solve_ivp RK45 rtol={self.rtol:g} atol={self.atol:g}"
+        if self.method == "plain-rk4":
+            return f"uniform-grid RK4, {self.steps_per_period} steps per period"
+        return "gearlib engine"
+
+
+GEARLIB = Numerics()
+#: The paper's likely numerics ("Runge-Kutta", nothing else printed): MATLAB ode45's default tolerances and a
+#: fixed-step RK4 on a uniform grid that steps across the stiffness jumps (docs/identification.md).
+LIKELY_NUMERICS = (Numerics("rk45", rtol=1e-3, atol=1e-6), Numerics("plain-rk4", steps_per_period=64),
+                   Numerics("plain-rk4", steps_per_period=128), Numerics("plain-rk4", steps_per_period=200))
 
 
 @dataclass(frozen=True)
 class Resolution:
-    """Resolution(transient=500, record=256, steps_per_period=256, range_points=5, sweep_factor=1.0,
-    lle_periods=200, scan_points=33, range_scan=21, ks_periods=30)
+    """Resolution(transient=500, record=256, steps_per_period=256, range_points=41, sweep_factor=1.0,
+    lle_periods=800, scan_points=33, range_scan=41, ks_periods=30, numerics=GEARLIB)
 
     Mesh periods discarded / recorded per point (record >= 128 so periods up to ``analysis.MAX_PERIOD`` = 64
-    are detectable), RK4 steps per mesh period, interior points per ``range`` statement, fraction of the
-    table's sweep sizes ``n``, Lyapunov averaging periods, points of the diagnostic scans (around a point
-    value / across a range) and mesh periods of the Fig. 5a comparison with Kahraman & Singh (1991)."""
+    are detectable), RK4 steps per mesh period, interior points per ``range`` statement (at least
+    ``MIN_SCAN``), fraction of the table's sweep sizes ``n`` (a sweep has at least ``MIN_SCAN`` values),
+    Lyapunov averaging periods (in ``LLE_BLOCKS`` blocks: the exponent and its standard error), points of
+    the diagnostic scans (around a point value / across a range), mesh periods of the Fig. 5a comparison
+    with Kahraman & Singh (1991) and the integrator (``Numerics``)."""
 
     transient: int = 500
     record: int = 256
     steps_per_period: int = 256
-    range_points: int = 5
+    range_points: int = 41
     sweep_factor: float = 1.0
-    lle_periods: int = 200
+    lle_periods: int = 800
     scan_points: int = 33
-    range_scan: int = 21
+    range_scan: int = 41
     ks_periods: int = 30
+    numerics: Numerics = GEARLIB
 
     def sweep_size(self, n):
-        """sweep_size(n) -> the number of values of a sweep the table gives ``n`` values (at least 3)."""
-        return max(3, int(round((int(n) - 1) * self.sweep_factor)) + 1)
+        """sweep_size(n) -> the number of values of a sweep the table gives ``n`` values (at least MIN_SCAN)."""
+        return max(MIN_SCAN, int(round((int(n) - 1) * self.sweep_factor)) + 1)
 
+
+#: Least number of values of a range or a sweep (issue 11: ranges judged on a dense scan).
+MIN_SCAN = 21
+#: A ``range`` statement matches when its stated state holds at this fraction of the scan values (at least).
+RANGE_FRACTION = 0.9
+#: Blocks of the Lyapunov averaging: the exponent is their mean, its error their spread / sqrt(blocks).
+LLE_BLOCKS = 8
 
 #: Publication resolution (the notebooks' default) and the quick resolution (CI, identification).
 PUBLICATION = Resolution()
-QUICK = Resolution(transient=300, record=128, steps_per_period=128, range_points=3, sweep_factor=0.5,
-                   lle_periods=100, scan_points=17, range_scan=11, ks_periods=10)
+QUICK = Resolution(transient=300, record=128, steps_per_period=128, range_points=21, sweep_factor=0.5,
+                   lle_periods=400, scan_points=17, range_scan=21, ks_periods=10)
 
 
 def resolution(quick=False, **changes) -> Resolution:
@@ -58,6 +110,8 @@ def resolve(quick=False, resolution=None) -> Resolution:
     return QUICK if quick else PUBLICATION
 
 
+#: The causes a mismatch is classified by, in the order they are tried (``diagnosis``).
+CAUSES = ("coexisting-attractor", "shifted-window", "numerics", "reading", "unexplained")
 #: Diagnosis: other initial states tried at a failing value (coexisting attractors), as (X0, X'0).
 INITIAL_STATES = ((-1.5, -1.0), (-1.5, 1.0), (0.5, -1.0), (0.5, 1.0), (1.5, -1.0), (1.5, 1.0), (3.0, -1.0),
                   (3.0, 1.0))
@@ -69,3 +123,9 @@ LONG_TRANSIENT_FACTOR = 4
 KS_REL_TOL = 1e-4
 #: Omega values of the Fig. 5b robustness check reported with a mismatch.
 FIG5_OMEGAS = (0.3, 0.5, 0.8, 1.0, 1.2, 1.5, 2.0)
+#: Jumps: a located jump matches the stated value within this relative distance.
+JUMP_TOLERANCE = 0.05
+#: Jumps: a step of the continuation sweep is a jump when its change of the peak-to-peak displacement is at
+#: least JUMP_FACTOR times the median step of the sweep and at least JUMP_MIN_STEP of the larger side.
+JUMP_FACTOR = 10.0
+JUMP_MIN_STEP = 0.2

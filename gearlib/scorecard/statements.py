@@ -6,11 +6,17 @@ mu = zeta = 0.07, b = 1; Sec. 3.3 mu = 0.07, Omega = 1, b = 1; Sec. 3.4 zeta = m
 (or a ``;``-list of values) or a range [lo, hi], the kind of check and the stated quantity:
 
 ``point``     the state at the value(s); every value must match.
-``range``     the state at ``Resolution.range_points`` evenly spaced interior points of (lo, hi).
-``all``       a sweep of [lo, hi] (``n`` values at publication resolution); every value must match.
-``contains``  a sweep of [lo, hi]; every listed state ("P2 and P4") must occur somewhere.
+``range``     the state at ``Resolution.range_points`` (>= ``MIN_SCAN`` = 21) evenly spaced interior points of
+              (lo, hi); matched when it holds at >= ``RANGE_FRACTION`` (90 %) of them.
+``all``       a sweep of [lo, hi] (``n`` values at publication resolution, >= 21); every value must match.
+``contains``  a sweep of [lo, hi]; every listed state ("P2 and P4") occurs, in the listed order (first
+              occurrences), and the listed states together hold at >= 90 % of the values (a clean window).
+``occurs``    a sweep of [lo, hi]; the stated state occurs at one value at least.
 ``windows``   a sweep of [lo, hi]; at least ``stated`` separate chaos windows.
 ``compare``   the chaotic fraction of a sweep is larger under light than under heavy load.
+``jump``      a continuation sweep of [lo, hi] (increasing, each value from the previous value's final
+              state, the first from rest): its largest jump of the peak-to-peak displacement lies within
+              ``JUMP_TOLERANCE`` of ``value``, with the stated motion on both sides.
 ``fig5``      Fig. 5: mu = 0 equals Kahraman & Singh (1991), and the peak-to-peak order of X, P and Y.
 """
 from __future__ import annotations
@@ -22,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from ..validate import choice, number
+from .settings import MIN_SCAN
 
 __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "KINDS", "LOADS", "SECTIONS", "PARAMS", "IMPACTS", "FIG5",
            "SECTION_TITLES", "load_statements", "validate_row", "tokens", "values", "loads", "rounded", "fmt",
@@ -30,8 +37,8 @@ __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "KINDS", "LOADS", "SECTIONS", "PARAM
 DATA_PATH = Path(__file__).resolve().parents[1] / "data" / "paper_statements.csv"
 FIELDS = ("id", "section", "figure", "load", "kind", "param", "value", "lo", "hi", "check", "n", "stated",
           "statement", "quote", "note")
-CHECKS = ("point", "range", "all", "contains", "windows", "compare", "fig5")
-KINDS = ("motion", "impact", "model")
+CHECKS = ("point", "range", "all", "contains", "occurs", "windows", "compare", "jump", "fig5")
+KINDS = ("motion", "impact", "jump", "model")
 LOADS = ("light", "heavy", "both")
 SECTIONS = ("3.1", "3.2", "3.3", "3.4", "4")
 PARAMS = ("Omega", "zeta", "b", "mu")
@@ -42,7 +49,7 @@ SECTION_TITLES = {"3.1": "3.1 Model validation (Fig. 5)", "3.2": "3.2 Rotational
                   "3.3": "3.3 Damping ratio zeta", "3.4": "3.4 Gear backlash b", "4": "4 Conclusion"}
 #: Checks whose rows state one state over a set of values (``stated_states``); the others state a count or
 #: a comparison.
-_STATE_CHECKS = ("point", "range", "all", "contains")
+_STATE_CHECKS = ("point", "range", "all", "contains", "occurs")
 
 
 def rounded(v) -> float:
@@ -78,7 +85,7 @@ def _check_stated(row):
     elif row["kind"] == "impact":
         if st not in IMPACTS:
             return f"stated={st!r}, allowed impact states: {', '.join(IMPACTS)}"
-    elif row["kind"] == "motion" and not all(_valid_motion(t) for t in tokens(st)):
+    elif row["kind"] in ("motion", "jump") and not all(_valid_motion(t) for t in tokens(st)):
         return f"stated={st!r}: motion states are P<n>, chaos, periodic, joined by 'or' / 'and'"
     return None
 
@@ -95,13 +102,15 @@ def validate_row(row) -> None:
         raise ValueError(f"statement {sid}: {exc}") from None
     chk = row["check"]
     problem = None
-    if chk == "point" and not row["value"]:
-        problem = "a point statement needs a value"
-    elif chk in ("range", "all", "contains", "windows", "compare") and (
+    if chk in ("point", "jump") and not row["value"]:
+        problem = f"a {chk} statement needs a value"
+    elif chk in ("range", "all", "contains", "occurs", "windows", "compare", "jump") and (
             row["lo"] is None or row["hi"] is None or not row["lo"] < row["hi"]):
         problem = f"check={chk!r} needs lo < hi, got lo={row['lo']!r}, hi={row['hi']!r}"
-    elif chk in ("all", "contains", "windows", "compare") and not row["n"]:
+    elif chk in ("all", "contains", "occurs", "windows", "compare", "jump") and not row["n"]:
         problem = f"check={chk!r} needs the sweep size n"
+    elif (chk == "jump") != (row["kind"] == "jump"):
+        problem = "kind 'jump' and check 'jump' go together"
     problem = problem or _check_stated(row)
     problem = problem or next((f"empty {f}" for f in ("statement", "quote") if not row[f]), None)
     if problem:
@@ -140,14 +149,15 @@ def load_statements(path=None) -> list:
 
 def values(row, res) -> list:
     """values(row, res) -> the parameter values a row is checked at (rounded): its point values, the
-    ``res.range_points`` interior points of a range, or the ``res.sweep_size(n)`` values of a sweep."""
+    ``res.range_points`` interior points of a range (at least MIN_SCAN), or the ``res.sweep_size(n)`` values of
+    a sweep (at least MIN_SCAN)."""
     chk, lo, hi = row["check"], row["lo"], row["hi"]
     if chk == "point":
         return [rounded(v) for v in row["value"]]
     if chk == "range":
-        m = res.range_points
+        m = max(MIN_SCAN, res.range_points)
         return [rounded(lo + (hi - lo) * k / (m + 1)) for k in range(1, m + 1)]
-    if chk in ("all", "contains", "windows", "compare"):
+    if chk in ("all", "contains", "occurs", "windows", "compare", "jump"):
         return [rounded(v) for v in np.linspace(lo, hi, res.sweep_size(row["n"]))]
     return []
 
