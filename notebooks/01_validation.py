@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 from IPython.display import Image, Markdown, display
 
-from gearlib import paper_gear, paper_params, plots, scorecard, simulate, stiffness, validation
+from gearlib import energy, engine, friction, paper_gear, paper_params, plots, scorecard, simulate, stiffness, validation
 from gearlib.analysis import classify
 
 # gearlib.plots builds pyplot-free Figures on an Agg canvas (headless); they are saved by plots.save and
@@ -56,6 +56,7 @@ ident_grid = ({"stiffness": ("potential-energy", "rectangular"), "Fm": (0.08, 0.
 fig_dir = "../figures"                           # figures: <fig_dir>/fig02.png (+ .pdf), ...
 formats = ["png"] if quick else ["png", "pdf"]   # the CI run skips the PDFs
 reports_dir = "../reports"                       # reports/reproduction.md, reports/identification.md
+sign_omegas = 41 if quick else 101               # Omega values of the friction-sign comparison (0.2 .. 2.2)
 
 # %%
 gear = paper_gear()
@@ -194,6 +195,104 @@ display(table5.round(5))
 print(f"X > P > Y at {int((table5['X > P'] & table5['P > Y']).sum())} of {len(table5)} Omega values (light load)")
 
 # %% [markdown]
+# ## The friction sign: mesh efficiency, friction power, and Fig. 5b with the dissipative sign
+#
+# Eq. (6) prints λ_i = +1 before the pitch point and −1 after it; with eq. (12) that makes friction resist
+# the driver during approach and help it during recess, the opposite of Coulomb friction on the sliding
+# flanks, so the printed sign puts energy into the mesh (derivation: `docs/model.md` §3). gearlib keeps the
+# printed sign as its default (`friction="paper"`, the paper's statements are about it) and offers the
+# physical one, λ_i = sign of the sliding velocity (`friction="dissipative"`).
+#
+# Benchmark: a spur gear mesh loses about 0.5–2 % of the power it transmits. Gearbox efficiencies of
+# 98–99 % for well-designed units (Stavytskyy et al. 2010, "Load-independent power losses of gear systems:
+# a review"); measured spur-gear mesh efficiencies above 98 % (Petry-Johnson, Kahraman, Anderson & Chase
+# 2007, ASME DETC2007-35045). The independent check of the dissipative loss against Niemann's gear loss
+# factor H_V is in `tests/test_energy.py` and `docs/model.md` §3.
+#
+# First the quasi-static mesh efficiency of every friction model (`friction.mesh_efficiency`: constant total
+# normal force shared by the pairs in contact in proportion to their stiffness, μ = 0.07), against the usual
+# 98–99.5 %.
+
+# %%
+efficiency = pd.DataFrame([{"friction model": m, "mesh efficiency": friction.mesh_efficiency(gear, base.mu, m)}
+                           for m in friction.FRICTION_MODELS])
+efficiency["loss [%]"] = 100.0 * (1.0 - efficiency["mesh efficiency"])
+efficiency["within 98-99.5 %"] = efficiency["mesh efficiency"].between(0.98, 0.995)
+display(efficiency.round(6))
+
+# %% [markdown]
+# The friction power over the mesh cycle of the dynamic response (`energy.friction_power`: P_f = Σ λ_i μ F_i
+# (ω_2 l_2i − ω_1 l_1i) with the pair forces of the run, physical units of Table 1 with b_n = 10 µm) at the
+# nominal set-up, with either sign: its mean over the recorded periods and its loss fraction (−mean over
+# the nominal input power; the mesh efficiency is 1 minus it), and its course over the last mesh period.
+
+# %%
+power_rows = []
+with plots.style():
+    fig = plots.new_figure(figsize=(6.4, 3.0))
+    ax = fig.add_subplot()
+    for model in ("paper", "dissipative"):
+        run = simulate(base.replace(friction=model), transient=transient, periods=periods, method="fast",
+                       steps_per_period=steps_per_period, samples_per_period=256)
+        fp = energy.friction_power(run)
+        power_rows.append({"friction": model, "mean friction power [W]": fp["mean_W"], "input power [W]": fp["input_W"],
+                           "loss fraction": fp["loss_fraction"], "motion": classify(run).label})
+        last = fp["tau"] >= fp["tau"][-1] - 2 * np.pi / base.Omega
+        ax.plot((fp["tau"][last] - fp["tau"][last][0]) * base.Omega / (2 * np.pi), fp["P_W"][last],
+                label=f"λ: {model}")
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    ax.set_xlabel("mesh phase over the last recorded period")
+    ax.set_ylabel("friction power P$_f$ [W]")
+    ax.legend(loc="best")
+display(Image(plots.save(fig, f"{fig_dir}/friction_power", formats=formats)[0], width=640))
+display(pd.DataFrame(power_rows))
+
+# %% [markdown]
+# Fig. 5b again with the dissipative sign: X (dissipative friction) against the friction-free P and the
+# ref. 29 model Y, at the nominal set-up (light load, Ω = 1).
+
+# %%
+variants_d = {"X: dissipative friction": {"friction": "dissipative"}, "P: no friction": {"mu": 0.0, "friction": "none"},
+              "Y: ref. 29 friction": {"friction": "ref29"}}
+runs_d = {name: simulate(base.replace(**ch), transient=transient, periods=fig5_periods, method="fast",
+                         steps_per_period=steps_per_period) for name, ch in variants_d.items()}
+fig = plots.waveform_comparison(runs_d)
+display(Image(plots.save(fig, f"{fig_dir}/fig05b_dissipative", formats=formats)[0], width=640))
+ptp_d = {name.split(":")[0]: r.x_max - r.x_min for name, r in runs_d.items()}
+print("peak-to-peak at the nominal set-up, dissipative sign: "
+      + ", ".join(f"{k} = {v:.5f}" for k, v in ptp_d.items())
+      + f";  X > P: {ptp_d['X'] > ptp_d['P']} ({(ptp_d['X'] - ptp_d['P']) / ptp_d['P']:+.3%})")
+
+# %% [markdown]
+# "Friction aggravates the vibration" (Sec. 3.1, from X > P in Fig. 5b) over a range of Ω, not at one point:
+# the peak-to-peak displacement with friction (either sign) against the friction-free model at
+# `sign_omegas` values 0.2 ≤ Ω ≤ 2.2, both loads, each from rest (`transient` + `periods` mesh periods).
+# Where the motion state differs between the two models (near bifurcations) the peak-to-peak differs by a
+# lot either way; those values count too.
+
+# %%
+omegas = np.linspace(0.2, 2.2, sign_omegas)
+aggravation = []
+for load in ("light", "heavy"):
+    setup = paper_params(load)
+    ptps = {}
+    for model, ch in (("paper", {}), ("dissipative", {"friction": "dissipative"}), ("none", {"mu": 0.0, "friction": "none"})):
+        pts = [setup.replace(Omega=float(om), **ch) for om in omegas]
+        out = engine.run_batch(pts, np.zeros(len(pts)), np.zeros(len(pts)), transient=transient, periods=periods,
+                               steps_per_period=steps_per_period)
+        ptps[model] = out["extremes"][:, 1] - out["extremes"][:, 0]
+    for model in ("paper", "dissipative"):
+        rel = (ptps[model] - ptps["none"]) / ptps["none"]
+        aggravation.append({"load": load, "friction sign": model, "X > P at": f"{int((rel > 0).sum())}/{len(omegas)}",
+                            "median (X - P)/P [%]": 100.0 * float(np.median(rel)),
+                            "X > P by > 1 % at": int((rel > 0.01).sum()), "X < P by > 1 % at": int((rel < -0.01).sum())})
+aggravation = pd.DataFrame(aggravation)
+display(aggravation.round(3))
+print("friction aggravates the vibration (X > P) at "
+      + "; ".join(f"{r['X > P at']} Omega values, {r['load']} load, {r['friction sign']} sign (median "
+                  f"{r['median (X - P)/P [%]']:+.2f} %)" for r in aggravation.to_dict("records")))
+
+# %% [markdown]
 # ## Parameter identification
 #
 # The text does not give Fm and Fa (only Fm/Fa = 0.5 light, 2 heavy), its damping term is ambiguous (reading
@@ -226,40 +325,53 @@ with open(f"{reports_dir}/identification.md", "w", encoding="utf-8") as fh:
 # ## Reproduction scorecard
 #
 # Every motion and impact state the text states (Sections 3.1–3.4 and the Conclusion, both loads), with the
-# state gearlib computes from X(0) = X'(0) = 0 (period from the Poincaré points, largest Lyapunov exponent for
-# chaos, impact state from x_min, x_max), checked at several points inside every stated range, and for every
-# mismatch the likely cause found automatically (other initial states: coexisting attractor; nearby
-# parameter values: shifted window; a scan of a failing range: shifted boundary), plus the table's notes.
+# state gearlib computes from X(0) = X'(0) = 0 (period from the Poincaré points, or the orbit a
+# still-contracting record converges to; chaos when the largest Lyapunov exponent exceeds 0.002 plus three
+# times its standard error; impact state from x_min, x_max). A stated range holds when its state holds at
+# ≥ 90 % of at least 21 interior values; a window of several states needs them all, in the stated order,
+# and ≥ 90 % of its values in them; the two jumps (Ω = 0.61, ζ = 0.115) are located on a continuation sweep
+# (tolerance 5 %). Every mismatch names its cause (`coexisting-attractor`, `shifted-window`, `numerics`,
+# `reading`, `unexplained`) with evidence that re-runs with `python -m gearlib state`. The whole scorecard is
+# run twice, with the paper's friction sign (the default) and with the dissipative one.
 
 # %%
 t0 = time.perf_counter()
 rows = scorecard.evaluate(resolution=res)
-print(f"evaluated {len(rows)} statements in {time.perf_counter() - t0:.1f} s")
+rows_dissipative = scorecard.evaluate(scorecard.setup_of(friction="dissipative"), resolution=res)
+print(f"evaluated {len(rows)} statements twice in {time.perf_counter() - t0:.1f} s")
+print(f"paper's friction sign: {scorecard.summary(rows)}; mismatches by cause: {scorecard.cause_text(rows)}")
+print(f"dissipative friction:  {scorecard.summary(rows_dissipative)}; mismatches by cause: "
+      f"{scorecard.cause_text(rows_dissipative)}")
 for section in ("3.1", "3.2", "3.3", "3.4", "4"):
     sr = scorecard.section_rows(rows, section, conclusion=False)
     display(Markdown(f"### {scorecard.SECTION_TITLES[section]}: {scorecard.summary(sr)}"))
     display(Markdown(scorecard.to_markdown(sr)))
 
 # %% [markdown]
-# ### Mismatches and their likely causes
+# ### Mismatches, their causes and evidence
 
 # %%
-display(Markdown("\n".join(f"- **{r['id']}** {r['statement']}: computed {r['computed']}. {r['cause']}"
+display(Markdown("\n".join(f"- **{r['id']}** {r['statement']}: computed {r['computed']}. Cause: {r['cause']}"
+                           + (f" Evidence: `{r['evidence']}`" if r["evidence"] else "")
                            for r in scorecard.mismatches(rows)) or "none"))
+display(Markdown("Statements whose verdict the dissipative sign changes: "
+                 + (", ".join(f"{a['id']} ({'matched' if b['match'] else 'mismatched'} with it)"
+                              for a, b in zip(rows, rows_dissipative) if a["match"] != b["match"]) or "none")))
 
 # %% [markdown]
 # ### Report and checks
 #
-# The report `reports/reproduction.md` (summary line, one table per section, the mismatches with their
-# causes, the identification table). The checks below hold whatever the score: every statement of the table
-# was evaluated, each with a computed state, every mismatch names a likely cause, the identification scored
-# readings, and the report holds the summary line and every mismatch. The score itself is not checked here: a
+# The report `reports/reproduction.md` (both scores side by side with their mismatches per cause, one table
+# per section with both readings, the mismatches with their causes and evidence, the identification table).
+# The checks below hold whatever the score: every statement of the table was evaluated, each with a
+# computed state, every mismatch names one of the causes, the identification scored readings, and the
+# report holds the summary line and every mismatch. The score itself is not checked here: a
 # legitimate change of the model may move it; the quick-mode score is pinned, as a regression test, by
 # `tests/test_pin_scorecard.py`.
 
 # %%
 report = scorecard.write_report(
-    rows, f"{reports_dir}/reproduction.md", identification=ident,
+    rows, f"{reports_dir}/reproduction.md", identification=ident, compare=rows_dissipative,
     setup_text=f"gearlib.paper_params (damping={base.damping!r}, stiffness={base.stiffness!r}, "
                f"Fm={base.Fm}, Fa={base.Fa} light / {paper_params('heavy').Fa} heavy, phi={base.phi})",
     resolution_text=("quick (GEARLIB_QUICK=1)" if quick else "publication") + f": {res}")
@@ -268,7 +380,8 @@ with open(report, encoding="utf-8") as fh:
 statements = scorecard.load_statements()
 assert [r["id"] for r in rows] == [s["id"] for s in statements], "not every statement was evaluated"
 assert all(str(r["computed"]).strip() for r in rows), "a statement without a computed state"
-assert all(str(r["cause"]).strip() for r in scorecard.mismatches(rows)), "a mismatch without a cause"
+assert all(str(r["cause"]).split(":")[0] in scorecard.CAUSES for r in scorecard.mismatches(rows + rows_dissipative)), \
+    "a mismatch without a cause"
 assert sum(len(scorecard.section_rows(rows, sec, conclusion=False)) for sec in scorecard.SECTION_TITLES) == len(rows)
 assert len(ident) > 0 and ident.attrs["evaluated"] >= len(ident) and set(best) >= set(current)
 assert scorecard.summary(rows) in report_text, "the report lacks the summary line"

@@ -263,7 +263,13 @@ def test_summary_markdown_sections_and_report(tmp_path):
     p2 = sc.write_report(rows, tmp_path / "sub" / "r2.md", identification=[{"damping": "mean", "score": 80.0}])
     t1, t2 = open(p1).read(), open(p2).read()
     assert t1 == t2 == sc.report_text(rows, identification=[{"damping": "mean", "score": 80.0}])
-    assert "scorecard: 2/3" in t1 and "- **B** c: computed P2. Likely cause: why" in t1
+    assert "scorecard: 2/3" in t1 and "- **B** c: computed P2. Cause: why" in t1
+    assert "Mismatches by cause: coexisting-attractor 0, shifted-window 0, numerics 0, reading 0, unexplained 1." in t1
+    alt = [dict(r, match=True, computed="P1", cause="") for r in rows]
+    t3 = sc.report_text(rows, compare=alt, labels=("paper sign", "dissipative"))
+    assert "| paper sign | 2/3 statements matched (66.7%) |" in t3 and "| dissipative | 3/3 statements matched" in t3
+    assert "## 3.2 Rotational speed Omega (paper sign 1/1, dissipative 1/1)" in t3
+    assert "## Mismatches, paper sign (1)" in t3 and "## Mismatches, dissipative (0)" in t3
     assert "## 3.2 Rotational speed Omega (1/1)" in t1 and "Parameter identification" in t1
     assert sorted(os.listdir(tmp_path)) == ["r1.md", "sub"]   # no temporary file left
     assert stat.S_IMODE(os.stat(p1).st_mode) == 0o644          # not mkstemp's 0600

@@ -88,3 +88,15 @@ def test_bad_option_value_is_one_error_line(args, field):
     assert r.returncode == 2 and r.stdout == ""
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and field in lines[0], r.stderr
+
+
+def test_heavy_load_reading_option(small_table, capsys):
+    obj, _ = _json(capsys, "--heavy-load", "heavier-load", "--load", "heavy")
+    assert obj["reading"] == {"Fm": 0.4, "Fa": 0.2}
+    rows = sc.evaluate(sc.setup_of(heavy="heavier load"), resolution=TINY)
+    assert [s["computed"] for s in obj["statements"]] == [r["computed"] for r in rows]
+    light, _ = _json(capsys, "--heavy-load", "heavier-load")          # the light load is not changed
+    assert light["reading"] == {}
+    assert sc.setup_of(heavy="heavier load")("light") == sc.setup_of()("light")
+    with pytest.raises(ValueError, match="heavy='lighter'"):
+        sc.setup_of(heavy="lighter")

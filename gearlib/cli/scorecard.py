@@ -18,6 +18,9 @@ from .options import add_param_options, changed_fields
 
 ORDER = 40
 
+#: --heavy-load choices -> scorecard.HEAVY_LOADS names.
+HEAVY_CHOICES = {"smaller-error": "smaller error", "heavier-load": "heavier load"}
+
 #: The keys of every statement of the JSON object, in order.
 STATEMENT_KEYS = ("id", "kind", "stated", "computed", "match", "cause", "evidence")
 
@@ -68,7 +71,10 @@ def state_command(evidence) -> list:
 def _setup_text(fields):
     if not fields:
         return "paper_params(load) (the statements' loads and section set-ups)"
-    given = ", ".join(f"{k}={v!r}" for k, v in fields.items())
+    from ..scorecard import HEAVY_LOADS
+    given = ", ".join(f"{k}={v!r}" if k != "heavy_load" else
+                      f"the heavy load read as the {v} ({', '.join(f'{a}={b}' for a, b in HEAVY_LOADS[v].items())})"
+                      for k, v in fields.items())
     ratio = " (Fa follows the printed Fm/Fa: 0.5 light, 2 heavy)" if "Fm" in fields and "Fa" not in fields else ""
     return f"paper_params(load) with {given}{ratio}"
 
@@ -77,7 +83,10 @@ def _run(args) -> int:
     from .. import scorecard as sc
 
     fields = changed_fields(args)
-    setup = sc.setup_of(**fields) if fields else None   # ValueError -> one-line error in main()
+    heavy = HEAVY_CHOICES[args.heavy_load]
+    setup = sc.setup_of(heavy=heavy, **fields) if fields or heavy != "smaller error" else None   # ValueError -> error
+    if heavy != "smaller error":
+        fields = dict(fields, heavy_load=heavy)
     statements = sc.load_statements()
     res = sc.QUICK if args.quick else sc.PUBLICATION
     print(f"scorecard: {len(statements)} statements at {'quick' if args.quick else 'publication'} resolution "
@@ -102,6 +111,10 @@ def register(subparsers) -> None:
                     "statement (with --Fm and no --Fa, Fa follows the printed ratio Fm/Fa = 0.5 light, 2 heavy); "
                     "--load only picks the load whose values the JSON 'reading' lists.")
     add_param_options(p)
+    p.add_argument("--heavy-load", choices=tuple(HEAVY_CHOICES), default="smaller-error",
+                   help="reading of the heavy load (only Fm/Fa = 2 is printed): smaller-error = paper_params "
+                        "(Fm 0.1, Fa 0.05), heavier-load = the light load's transmission error Fa 0.2 with Fm 0.4 "
+                        "(scorecard.HEAVY_LOADS; applied after the other options, to the heavy load only)")
     p.add_argument("--quick", action="store_true",
                    help="reduced resolution (scorecard.QUICK: shorter runs, coarser sweeps)")
     p.add_argument("--json", action="store_true",

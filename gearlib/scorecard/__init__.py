@@ -20,10 +20,10 @@ One job per module:
 Command line: ``python -m gearlib scorecard [--quick] [--json] [reading options]`` (``gearlib.cli.scorecard``).
 """
 from .evaluation import ROW_FIELDS, evaluate, evaluate_many
-from .identification import (BORE_RATIOS, FORCE_RATIO, IDENTIFICATION_GRID, best_reading, identify,
+from .identification import (BORE_RATIOS, FORCE_RATIO, HEAVY_LOADS, IDENTIFICATION_GRID, best_reading, identify,
                              reading_setup, setup_of)
-from .report import (SECTION_PARAM, mismatches, report_text, score, section_rows, summary, to_frame, to_markdown,
-                     write_report)
+from .report import (SECTION_PARAM, cause_counts, cause_text, mismatches, report_text, score, section_rows, summary,
+                     to_frame, to_markdown, write_report)
 from .diagnosis import READINGS, reproduce
 from .settings import (CAUSES, FIG5_OMEGAS, GEARLIB, INITIAL_STATES, KS_REL_TOL, LIKELY_NUMERICS, MIN_SCAN,
                        PUBLICATION, QUICK, RANGE_FRACTION, Numerics, Resolution, resolution)
@@ -34,4 +34,4 @@ __all__ = ["DATA_PATH", "FIELDS", "CHECKS", "Resolution", "PUBLICATION", "QUICK"
            "section_rows", "mismatches", "write_report", "reading_setup", "identify", "best_reading",
            "IDENTIFICATION_GRID", "BORE_RATIOS", "KS_REL_TOL", "resolution", "SECTION_PARAM", "SECTION_TITLES",
            "FIG5_OMEGAS", "stated_states", "report_text", "setup_of", "FORCE_RATIO", "ROW_FIELDS", "CAUSES",
-           "Numerics", "GEARLIB", "LIKELY_NUMERICS", "MIN_SCAN", "RANGE_FRACTION", "READINGS", "reproduce"]
+           "Numerics", "GEARLIB", "HEAVY_LOADS", "LIKELY_NUMERICS", "MIN_SCAN", "RANGE_FRACTION", "READINGS", "reproduce", "cause_counts", "cause_text"]

@@ -35,7 +35,7 @@ import numpy as np
 from ..model import paper_params
 from .batch import Batch, Spec, fig5_specs, point_spec
 from .judging import jump_of, matches, present, span_text, verdict
-from .settings import (CAUSES, FIG5_OMEGAS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
+from .settings import (CAUSES, FIG5_OMEGAS, HEAVY_LOADS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
                        LONG_TRANSIENT_FACTOR, SCAN_HALF_WIDTH)
 from .statements import fmt, loads, rounded, tokens, values
 
@@ -46,7 +46,7 @@ __all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence"
 #: loads, or under "heavy" to the heavy load only.
 READINGS = {
     "friction 'dissipative' (the physical sign of eq. 6)": {"friction": "dissipative"},
-    "heavy load as a heavier load (heavy Fm = 0.4, Fa = 0.2)": {"heavy": {"Fm": 0.4, "Fa": 0.2}},
+    "heavy load as a heavier load (heavy Fm = 0.4, Fa = 0.2)": {"heavy": HEAVY_LOADS["heavier load"]},
     "damping 'constant' (2 zeta X')": {"damping": "constant"},
     "stiffness 'rectangular'": {"stiffness": "rectangular"},
     "stiffness 'fourier' (K&S 1991 form)": {"stiffness": "fourier"},

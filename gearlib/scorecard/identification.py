@@ -17,10 +17,10 @@ from ..stiffness import STIFFNESS_MODELS
 from ..validate import choice
 from .evaluation import evaluate_many
 from .report import score
-from .settings import resolve
+from .settings import HEAVY_LOADS, resolve
 from .statements import fmt, load_statements, rounded
 
-__all__ = ["IDENTIFICATION_GRID", "BORE_RATIOS", "FORCE_RATIO", "setup_of", "reading_setup", "identify",
+__all__ = ["IDENTIFICATION_GRID", "BORE_RATIOS", "FORCE_RATIO", "HEAVY_LOADS", "setup_of", "reading_setup", "identify",
            "best_reading"]
 
 #: Candidate readings scored by ``identify``.
@@ -38,20 +38,30 @@ FORCE_RATIO = {load: v["Fm"] / v["Fa"] for load, v in PAPER_LOADS.items()}
 _PHI_TEXT = {"0": 0.0, "pi/2": 0.5 * math.pi, "pi": math.pi, "3pi/2": 1.5 * math.pi}
 
 
-def setup_of(**fields):
-    """setup_of(**fields) -> setup(load, **changes)
+def setup_of(heavy=None, **fields):
+    """setup_of(heavy=None, **fields) -> setup(load, **changes)
 
-    ``paper_params(load)`` with ``fields`` (any Params fields) replaced, then ``changes``; given ``Fm`` but
-    no ``Fa``, Fa = Fm / (Fm/Fa) follows the printed ratio of the load. Both loads are built once here, so a
-    bad value raises ValueError (naming the field, the value and the range) at once."""
+    ``paper_params(load)`` with ``fields`` (any Params fields) replaced, then, under the heavy load, the
+    fields of ``heavy`` (a dict, or a name of ``HEAVY_LOADS``), then ``changes``; given ``Fm`` but no ``Fa``,
+    Fa = Fm / (Fm/Fa) follows the printed ratio of the load. Both loads are built once here, so a bad value
+    raises ValueError (naming the field, the value and the range) at once."""
+    if isinstance(heavy, str):
+        choice("heavy", heavy, HEAVY_LOADS, "heavy-load reading")
+        heavy = HEAVY_LOADS[heavy]
+    heavy = dict(heavy or {})
+
     def setup(load, **changes):
         f = dict(fields)
         if "Fm" in f and "Fa" not in f:
             f["Fa"] = float(f["Fm"]) / FORCE_RATIO[load]
+        if load == "heavy":
+            f.update(heavy)
         p = paper_params(load).replace(**f) if f else paper_params(load)
         return p.replace(**changes) if changes else p
     for load in PAPER_LOADS:
         setup(load)
+    setup.fields = dict(fields)
+    setup.heavy = heavy
     return setup
 
 

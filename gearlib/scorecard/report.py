@@ -11,7 +11,7 @@ from .cache import write_text_atomic
 from .statements import SECTION_TITLES, SECTIONS
 
 __all__ = ["score", "summary", "to_frame", "SECTION_PARAM", "section_rows", "mismatches", "to_markdown",
-           "report_text", "write_report"]
+           "report_text", "write_report", "cause_counts", "cause_text"]
 
 #: The swept parameter of each results section (Conclusion rows join the section of their parameter).
 SECTION_PARAM = {"3.1": "mu", "3.2": "Omega", "3.3": "zeta", "3.4": "b"}
@@ -79,43 +79,97 @@ def _table_markdown(table):
     return to_markdown(recs, columns=tuple(recs[0].keys())) if recs else ""
 
 
-def report_text(rows, identification=None, title="Reproduction scorecard", setup_text=None,
-                resolution_text=None) -> str:
-    """report_text(rows, identification=None, title="Reproduction scorecard", setup_text=None,
-    resolution_text=None) -> markdown
+def cause_counts(rows) -> dict:
+    """cause_counts(rows) -> {cause: number of mismatches} in the order of ``CAUSES`` (every cause listed)."""
+    from .settings import CAUSES
+    c = {k: 0 for k in CAUSES}
+    for r in mismatches(rows):
+        head = str(r["cause"]).split(":")[0]
+        c[head if head in c else "unexplained"] += 1
+    return c
 
-    The summary line, one table per section, the list of mismatches with their causes and (optional) the
-    parameter-identification table (DataFrame or list of dicts)."""
-    out = [f"# {title}", "", summary(rows), ""]
+
+def cause_text(rows) -> str:
+    """cause_text(rows) -> 'coexisting-attractor 4, shifted-window 10, numerics 0, reading 0, unexplained 2'."""
+    return ", ".join(f"{k} {v}" for k, v in cause_counts(rows).items())
+
+
+def report_text(rows, identification=None, title="Reproduction scorecard", setup_text=None,
+                resolution_text=None, compare=None, labels=("paper's friction sign", "dissipative friction")) -> str:
+    """report_text(rows, identification=None, title="Reproduction scorecard", setup_text=None,
+    resolution_text=None, compare=None, labels=(...)) -> markdown
+
+    The summary line, the mismatches per cause, one table per section, the list of mismatches with their
+    causes and evidence and (optional) the parameter-identification table (DataFrame or list of dicts). With
+    ``compare`` (the rows of the same statements under another reading, e.g. ``friction="dissipative"``) both
+    are reported side by side: ``labels`` names the two."""
+    out = [f"# {title}", ""]
+    if compare is None:
+        out += [summary(rows), "", f"Mismatches by cause: {cause_text(rows)}.", ""]
+    else:
+        out += [f"| reading | score | mismatches by cause |", "|---|---|---|",
+                f"| {labels[0]} | {summary(rows).split(': ', 1)[1]} | {cause_text(rows)} |",
+                f"| {labels[1]} | {summary(compare).split(': ', 1)[1]} | {cause_text(compare)} |", "",
+                summary(rows), ""]
     if setup_text:
         out += [f"Set-up: {setup_text}", ""]
     if resolution_text:
         out += [f"Resolution: {resolution_text}", ""]
     out += ["Statements: `gearlib/data/paper_statements.csv` (quotes of the paper's text); evaluation: "
-            "`gearlib.scorecard.evaluate`.", ""]
+            "`gearlib.scorecard.evaluate`. Every mismatch names its cause (`coexisting-attractor`, `shifted-window`, "
+            "`numerics`, `reading`, `unexplained`); the evidence of the first three re-runs with "
+            "`python -m gearlib state` (its parameters and initial state reach the stated state).", ""]
+    other = {r["id"]: r for r in compare} if compare is not None else {}
     for sec in SECTIONS:
         sr = section_rows(rows, sec, conclusion=False)
-        if sr:
-            m, n = score(sr)
+        if not sr:
+            continue
+        m, n = score(sr)
+        if compare is None:
             out += [f"## {SECTION_TITLES[sec]} ({m}/{n})", "", to_markdown(sr), ""]
-    mm = mismatches(rows)
-    out += [f"## Mismatches ({len(mm)})", ""]
-    out += [f"- **{r['id']}** {r['statement']}: computed {r['computed']}. Likely cause: {r['cause']}" for r in mm]
-    if not mm:
-        out.append("none")
-    out.append("")
+        else:
+            m2, _ = score([other[r["id"]] for r in sr if r["id"] in other])
+            both = [dict(r, computed_alt=other[r["id"]]["computed"], match_alt=other[r["id"]]["match"])
+                    if r["id"] in other else r for r in sr]
+            out += [f"## {SECTION_TITLES[sec]} ({labels[0]} {m}/{n}, {labels[1]} {m2}/{n})", "",
+                    _side_by_side(both, labels), ""]
+    for lab, rr in ((labels[0], rows), (labels[1], compare)) if compare is not None else ((None, rows),):
+        mm = mismatches(rr)
+        out += [f"## Mismatches ({len(mm)})" if lab is None else f"## Mismatches, {lab} ({len(mm)})", ""]
+        out += [f"- **{r['id']}** {r['statement']}: computed {r['computed']}. Cause: {r['cause']}"
+                + (f" Evidence: `{_evidence_text(r['evidence'])}`" if r.get("evidence") else "") for r in mm]
+        if not mm:
+            out.append("none")
+        out.append("")
     if identification is not None:
         out += ["## Parameter identification", "", _table_markdown(identification), ""]
     return "\n".join(out)
 
 
+def _evidence_text(ev) -> str:
+    """The ``python -m gearlib state`` command line of an evidence point."""
+    args = " ".join(f"--{k} {v}" for k, v in ev["params"].items())
+    return f"python -m gearlib state {args} --x0 {ev['x0']!r} --v0 {ev['v0']!r}  ->  {ev['motion']}"
+
+
+def _side_by_side(rows, labels):
+    lines = [f"| id | figure | load | statement | computed ({labels[0]}) | match | computed ({labels[1]}) | match |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        cells = [r["id"], r["figure"], r["load"], r["statement"], r["computed"], "yes" if r["match"] else "**no**",
+                 r.get("computed_alt", ""), "" if "match_alt" not in r else ("yes" if r["match_alt"] else "**no**")]
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
 def write_report(rows, path="reports/reproduction.md", identification=None, title="Reproduction scorecard",
-                 setup_text=None, resolution_text=None) -> str:
+                 setup_text=None, resolution_text=None, compare=None,
+                 labels=("paper's friction sign", "dissipative friction")) -> str:
     """write_report(rows, path="reports/reproduction.md", identification=None, title=..., setup_text=None,
-    resolution_text=None) -> path
+    resolution_text=None, compare=None, labels=(...)) -> path
 
     ``report_text`` written to ``path`` (its folder created; a temporary file renamed into place)."""
-    text = report_text(rows, identification, title, setup_text, resolution_text)
+    text = report_text(rows, identification, title, setup_text, resolution_text, compare, labels)
     folder = os.path.dirname(os.fspath(path))
     if folder:
         os.makedirs(folder, exist_ok=True)

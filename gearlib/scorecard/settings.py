@@ -14,7 +14,7 @@ from ..validate import choice
 __all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
            "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
            "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "JUMP_TOLERANCE", "JUMP_FACTOR",
-           "JUMP_MIN_STEP", "CAUSES"]
+           "JUMP_MIN_STEP", "CAUSES", "HEAVY_LOADS"]
 
 #: Integrators a batch can run on: gearlib's engine (phase-aligned RK4 with located crossings, the
 #: default), scipy ``solve_ivp`` RK45 (``baselines.rk45``) and a plain fixed-step RK4 on a uniform grid
@@ -129,3 +129,8 @@ JUMP_TOLERANCE = 0.05
 #: least JUMP_FACTOR times the median step of the sweep and at least JUMP_MIN_STEP of the larger side.
 JUMP_FACTOR = 10.0
 JUMP_MIN_STEP = 0.2
+
+#: Readings of the heavy load (only Fm/Fa = 2 is printed): ``"smaller error"`` is ``PAPER_LOADS`` (Fm = 0.1,
+#: Fa = 0.05: the light load's mean force with a four times smaller transmission error); ``"heavier load"``
+#: keeps the gear's error Fa = e_r/b_n of the light load (0.2) and raises the mean force to Fm = 0.4.
+HEAVY_LOADS = {"smaller error": {}, "heavier load": {"Fm": 0.4, "Fa": 0.2}}
