@@ -83,9 +83,9 @@ def _run(args) -> int:
     from .. import scorecard as sc
 
     fields = changed_fields(args)
-    heavy = HEAVY_CHOICES[args.heavy_load]
-    setup = sc.setup_of(heavy=heavy, **fields) if fields or heavy != "smaller error" else None   # ValueError -> error
-    if heavy != "smaller error":
+    heavy = HEAVY_CHOICES.get(args.heavy_load)
+    setup = sc.setup_of(heavy=heavy, **fields) if fields or heavy else None   # ValueError -> one-line error
+    if heavy:
         fields = dict(fields, heavy_load=heavy)
     statements = sc.load_statements()
     res = sc.QUICK if args.quick else sc.PUBLICATION
@@ -111,10 +111,11 @@ def register(subparsers) -> None:
                     "statement (with --Fm and no --Fa, Fa follows the printed ratio Fm/Fa = 0.5 light, 2 heavy); "
                     "--load only picks the load whose values the JSON 'reading' lists.")
     add_param_options(p)
-    p.add_argument("--heavy-load", choices=tuple(HEAVY_CHOICES), default="smaller-error",
-                   help="reading of the heavy load (only Fm/Fa = 2 is printed): smaller-error = paper_params "
-                        "(Fm 0.1, Fa 0.05), heavier-load = the light load's transmission error Fa 0.2 with Fm 0.4 "
-                        "(scorecard.HEAVY_LOADS; applied after the other options, to the heavy load only)")
+    p.add_argument("--heavy-load", choices=tuple(HEAVY_CHOICES), default=None,
+                   help="reading of the heavy load (only Fm/Fa = 2 is printed; default: paper_params('heavy')): "
+                        "smaller-error = Fm 0.1, Fa 0.05 (the light load's force, a 4x smaller error), heavier-load "
+                        "= Fm 0.4, Fa 0.2 (the light load's error, a 4x larger force); scorecard.HEAVY_LOADS, "
+                        "applied to the heavy load only, after the other options")
     p.add_argument("--quick", action="store_true",
                    help="reduced resolution (scorecard.QUICK: shorter runs, coarser sweeps)")
     p.add_argument("--json", action="store_true",

@@ -47,6 +47,7 @@ __all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence"
 READINGS = {
     "friction 'dissipative' (the physical sign of eq. 6)": {"friction": "dissipative"},
     "heavy load as a heavier load (heavy Fm = 0.4, Fa = 0.2)": {"heavy": HEAVY_LOADS["heavier load"]},
+    "heavy load as a smaller error (heavy Fm = 0.1, Fa = 0.05)": {"heavy": HEAVY_LOADS["smaller error"]},
     "damping 'constant' (2 zeta X')": {"damping": "constant"},
     "stiffness 'rectangular'": {"stiffness": "rectangular"},
     "stiffness 'fourier' (K&S 1991 form)": {"stiffness": "fourier"},

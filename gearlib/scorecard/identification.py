@@ -42,7 +42,8 @@ def setup_of(heavy=None, **fields):
     """setup_of(heavy=None, **fields) -> setup(load, **changes)
 
     ``paper_params(load)`` with ``fields`` (any Params fields) replaced, then, under the heavy load, the
-    fields of ``heavy`` (a dict, or a name of ``HEAVY_LOADS``), then ``changes``; given ``Fm`` but no ``Fa``,
+    fields of ``heavy`` (a dict, or a name of ``HEAVY_LOADS``: "smaller error", "heavier load"), then
+    ``changes``; given ``Fm`` but no ``Fa``,
     Fa = Fm / (Fm/Fa) follows the printed ratio of the load. Both loads are built once here, so a bad value
     raises ValueError (naming the field, the value and the range) at once."""
     if isinstance(heavy, str):

@@ -130,7 +130,7 @@ JUMP_TOLERANCE = 0.05
 JUMP_FACTOR = 10.0
 JUMP_MIN_STEP = 0.2
 
-#: Readings of the heavy load (only Fm/Fa = 2 is printed): ``"smaller error"`` is ``PAPER_LOADS`` (Fm = 0.1,
-#: Fa = 0.05: the light load's mean force with a four times smaller transmission error); ``"heavier load"``
-#: keeps the gear's error Fa = e_r/b_n of the light load (0.2) and raises the mean force to Fm = 0.4.
-HEAVY_LOADS = {"smaller error": {}, "heavier load": {"Fm": 0.4, "Fa": 0.2}}
+#: Readings of the heavy load (only Fm/Fa = 2 is printed; docs/identification.md): ``"smaller error"``, the light
+#: load's mean force Fm = 0.1 with a four times smaller transmission error Fa = 0.05; ``"heavier load"``, the
+#: gear's own error Fa = e_r/b_n of the light load (0.2) with a four times larger mean force Fm = 0.4.
+HEAVY_LOADS = {"smaller error": {"Fm": 0.1, "Fa": 0.05}, "heavier load": {"Fm": 0.4, "Fa": 0.2}}
