@@ -557,8 +557,37 @@ class Decision(NamedTuple):
         return Motion(self.kind, self.period).label if self.kind != "diverged" else "diverged"
 
 
+def _falling(pts, lags):
+    """The lags whose differences can pass ``contraction``: a necessary condition, vectorised over the lags.
+    With windows of W = (n - L)/3 differences at the start and at the end of the stretch every lag has
+    (L the largest lag), a contracting lag's mean log d falls from the first to the last window by about
+    the fitted fall times their distance (>= 3 sigma over the record, so > half the scatter within the
+    windows); chaos and tori do not fall (their window means agree to ~0.2 sigma)."""
+    lags = np.asarray(list(lags), dtype=int)
+    n = len(pts)
+    L = int(lags.max()) if lags.size else 0
+    W = (n - L) // 3
+    if W < 4:
+        return [int(q) for q in lags]
+    scale = np.maximum(1.0, pts.max(axis=0) - pts.min(axis=0))
+    Z = pts / scale
+    k0, k1 = np.arange(W), np.arange(n - L - W, n - L)
+    out = []
+    with np.errstate(divide="ignore"):
+        first = np.log(np.sqrt(np.sum((Z[k0[None, :] + lags[:, None]] - Z[k0][None]) ** 2, axis=2)))
+        last = np.log(np.sqrt(np.sum((Z[k1[None, :] + lags[:, None]] - Z[k1][None]) ** 2, axis=2)))
+    first = np.maximum(first, math.log(CONTRACTION_FLOOR))
+    last = np.maximum(last, math.log(CONTRACTION_FLOOR))
+    spread = np.sqrt(0.5 * (first.var(axis=1) + last.var(axis=1)))
+    fall = first.mean(axis=1) - last.mean(axis=1)
+    for q, f, sd in zip(lags, fall, spread):
+        if f > 0.5 * sd or (f > 0 and sd == 0):
+            out.append(int(q))
+    return out
+
+
 def _contracting_lag(pts, lags):
-    for q in lags:
+    for q in _falling(pts, lags):
         c = contraction(pts, q)
         if c is not None and c.contracting:
             return c

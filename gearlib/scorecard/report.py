@@ -117,8 +117,9 @@ def report_text(rows, identification=None, title="Reproduction scorecard", setup
         out += [f"Resolution: {resolution_text}", ""]
     out += ["Statements: `gearlib/data/paper_statements.csv` (quotes of the paper's text); evaluation: "
             "`gearlib.scorecard.evaluate`. Every mismatch names its cause (`coexisting-attractor`, `shifted-window`, "
-            "`numerics`, `reading`, `unexplained`); the evidence of the first three re-runs with "
-            "`python -m gearlib state` (its parameters and initial state reach the stated state).", ""]
+            "`numerics`, `reading`, `unexplained`); the evidence of a coexisting-attractor, shifted-window or reading "
+            "mismatch re-runs with `python -m gearlib state` (its parameters and initial state reach the stated "
+            "state).", ""]
     other = {r["id"]: r for r in compare} if compare is not None else {}
     for sec in SECTIONS:
         sr = section_rows(rows, sec, conclusion=False)
