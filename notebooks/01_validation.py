@@ -43,7 +43,7 @@ from gearlib.analysis import classify
 
 # %% tags=["parameters"]
 quick = os.environ.get("GEARLIB_QUICK") == "1"   # reduced resolution (CI: make test); publication otherwise
-points = 3 if quick else 5                       # interior points checked per stated range (scorecard)
+points = 21 if quick else 41                     # interior points checked per stated range (scorecard, >= 21)
 periods = 128 if quick else 256                  # recorded mesh periods per point (>= 128: P8 detectable)
 transient = 300 if quick else 500                # mesh periods discarded at every point (from X = X' = 0)
 steps_per_period = 128 if quick else 256         # RK4 steps per mesh period
