@@ -17,12 +17,13 @@ Named constants (module top) and why they have the values they have
     chaotic one > 0. A motion is chaotic when its exponent exceeds ``chaos_bound``: LLE_CHAOS_FLOOR +
     LLE_CHAOS_Z x its standard error, when the error was measured (block estimates), i.e. positive beyond
     three standard errors and above a floor that no converging periodic orbit or torus reached in the
-    paper's sweeps (largest measured there: +0.0006 over 200 periods, light load Omega = 1.92, a P1 still
-    converging); for a single estimate without a measured error, LLE_CHAOS_THRESHOLD = floor + 3 x
-    ``LLE_DEFAULT_ERROR`` (0.00267, the block scatter of one estimate over ~10^2 - 10^3 periods, measured
-    0.0003 - 0.0027 at chaotic points). Weakly chaotic windows have exponents across 0.005 - 0.012 (heavy
-    load, 0.00955 <= zeta <= 0.0102: 0.0085 - 0.0124 over 2000 periods), so a fixed 0.01 alone would
-    label them by the noise of the estimate.
+    paper's sweeps (largest block exponent of a still-converging orbit among 606 non-repeating points of six
+    sweeps at both resolutions: -0.0003, light load Omega = 1.215, a P5 contracting at 0.9984 per period); for a single estimate without a measured error, LLE_CHAOS_THRESHOLD = floor + 3 x
+    ``LLE_DEFAULT_ERROR`` (0.00267): the same formula, with the error chosen so that the bound is the former
+    fixed threshold 0.01 (measured standard errors of 400 - 800-period block means are 0.0008 - 0.003 in
+    weakly chaotic windows). Weakly chaotic windows have exponents across 0.007 - 0.016 (heavy load,
+    0.0097 <= zeta <= 0.0102: block means 0.0086 - 0.0156, 2000-period estimates 0.0085 - 0.0124), so a
+    fixed 0.01 alone labels them by the noise of the estimate.
 ``PERIOD_RTOL = 1e-6``
     Relative tolerance of ``detect_period``, scaled by the orbit size. Converged Poincare points of a
     fixed-step integrator repeat to round-off (~1e-12 relative); chaotic points differ by a sizeable
@@ -38,11 +39,12 @@ Named constants (module top) and why they have the values they have
 ``MAX_PERIOD = 64``
     Largest period searched. Periods above it are reported as non-periodic.
 ``CONTRACTION_SIGNIFICANCE = 3``, ``CONTRACTION_STEADINESS = 0.5``, ``CONTRACTION_MIN_POINTS = 16``,
-``CONTRACTION_FLOOR = 1e-10``
+``CONTRACTION_MIN_CYCLES = 3``, ``CONTRACTION_FLOOR = 1e-10``
     ``contraction``: a record is still contracting onto a period-q orbit when log |P_{k+q} - P_k| falls on a
     line (geometric convergence at the orbit's multiplier), by at least 3 times its residual scatter over the
-    record, at the same rate (within 50 %) in both halves, fitted over >= 16 differences above 1e-10 of the
-    orbit scale (converged Poincare points agree to ~1e-12: heavy load, Omega = 2.05, 20000 periods).
+    record, at the same rate (within 50 %) in both halves, fitted over >= 16 differences (and >= 3 q: three
+    iterations of the q-fold map; a spurious lag-56 "contraction" of 72 differences of a chaotic record,
+    light load Omega = 1.115 at the quick resolution, is what this excludes) above 1e-10 of the orbit scale (converged Poincare points agree to ~1e-12: heavy load, Omega = 2.05, 20000 periods).
     Chaotic records scatter about a flat line (fall ~0.2 sigma over 256 points), a torus oscillates, a
     record settling onto a period-2q orbit slows down; converging orbits with complex multipliers oscillate
     about the line (sigma 0.3 - 0.8) while falling 2 - 6 over 256 periods (light load, b = 0.286, 0.45).
@@ -62,7 +64,7 @@ __all__ = [
     "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "decision", "Decision", "unresolved",
     "n_distinct", "contraction", "Contraction", "chaos_bound", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z",
     "LLE_DEFAULT_ERROR", "CONTRACTION_SIGNIFICANCE", "CONTRACTION_STEADINESS", "CONTRACTION_MIN_POINTS",
-    "CONTRACTION_FLOOR",
+    "CONTRACTION_FLOOR", "CONTRACTION_MIN_CYCLES",
 ]
 
 LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau (a single estimate, error unknown)
@@ -77,6 +79,7 @@ CONTRACTION_SIGNIFICANCE = 3.0  # contraction: fall of log d >= 3 x its residual
 CONTRACTION_STEADINESS = 0.5    # both halves fall at the same rate within 50 %
 CONTRACTION_MIN_POINTS = 16     # differences fitted at least
 CONTRACTION_FLOOR = 1e-10       # scaled differences below this: converged (round-off ~1e-12)
+CONTRACTION_MIN_CYCLES = 3      # the record spans >= 3 iterations of the lag-fold map beyond the lag
 ZERO_ONE_SEED = 20190101        # fixed seed of the random c values of the 0-1 test (reproducible K)
 
 IMPACT_STATES = ("none", "single-sided", "double-sided")
@@ -503,13 +506,15 @@ def contraction(points, lag, floor=CONTRACTION_FLOOR) -> Contraction | None:
     the stretch is at least ``CONTRACTION_SIGNIFICANCE`` times the residual scatter about the line, and the
     two halves fall at the same rate within ``CONTRACTION_STEADINESS`` (a sequence settling onto an orbit of
     period ``2*lag`` has d_k -> a non-zero constant: its fall slows down). ``rate`` = exp(slope) per mesh
-    period = |mu|^(1/lag). None when fewer than ``CONTRACTION_MIN_POINTS`` differences lie above the floor."""
+    period = |mu|^(1/lag). None when fewer than ``CONTRACTION_MIN_POINTS`` differences lie above the floor, or
+    when the record is shorter than ``CONTRACTION_MIN_CYCLES`` iterations of the lag-fold map beyond the lag
+    (a fall over one or two iterations is no geometric rate)."""
     P = np.asarray(points, dtype=float)
     if P.ndim == 1:
         P = P[:, None]
     lag = int(lag)
     n = P.shape[0]
-    if lag < 1 or n - lag < CONTRACTION_MIN_POINTS or not np.all(np.isfinite(P)):
+    if lag < 1 or n - lag < max(CONTRACTION_MIN_POINTS, CONTRACTION_MIN_CYCLES * lag) or not np.all(np.isfinite(P)):
         return None
     scale = np.maximum(1.0, P.max(axis=0) - P.min(axis=0))
     d = np.sqrt(np.sum(((P[lag:] - P[:-lag]) / scale) ** 2, axis=1))
@@ -606,7 +611,8 @@ def decision(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_
     2. p = ``detect_period`` (every point repeats after p within the tolerance);
     3. still contracting: the smallest lag q (a proper divisor of p if p was found; any q <= max_period
        otherwise) whose lag differences contract geometrically (``contraction``) makes the label Pq, the
-       orbit the record converges to. Next to a flip (multiplier near -1) a period-q orbit converges as
+       orbit the record converges to, unless the exponent says the tangent expands (lle > LLE_CHAOS_FLOOR:
+       a converging orbit has lle = log|mu| / (q T) < 0). Next to a flip (multiplier near -1) a period-q orbit converges as
        |mu|^n with |mu| -> 1 and its alternating points pass the period-2q test long before they agree
        (heavy load, Omega = 2.05: mu = -0.99813, consecutive points 1e-2 apart after 500 periods,
        1e-12 after 20000), so a still-contracting record is never called P2q;
@@ -630,7 +636,9 @@ def decision(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_
         return Decision("chaotic", period, K)
     lags = ([q for q in range(1, period) if period % q == 0] if period is not None
             else range(1, min(int(max_period), len(pts) // 2) + 1))
-    c = _contracting_lag(pts, lags) if len(pts) >= 2 else None
+    # a record whose tangent expands (exponent above the floor no converging orbit reaches) is not contracting
+    expanding = math.isfinite(lle) and lle > LLE_CHAOS_FLOOR
+    c = _contracting_lag(pts, lags) if len(pts) >= 2 and not expanding else None
     if c is not None:
         if multipliers is None:
             return Decision("periodic", c.lag, K, c.rate, None)

@@ -497,3 +497,19 @@ def test_sweep_labels_b_as_variable():
     ds.attrs.clear()
     with pytest.raises(KeyError):
         sweep_labels(ds)
+
+
+def test_contraction_needs_three_iterations_and_a_non_expanding_tangent():
+    """A lag-q fit needs the record to span 3 iterations of the q-fold map beyond the lag (a fall over one or
+    two is no rate), and an exponent above LLE_CHAOS_FLOOR (an expanding tangent) overrides the points."""
+    rng = np.random.default_rng(7)
+    orbit = rng.uniform(-1, 1, size=(56, 2))
+    for n, ok in ((128, None), (200, None), (256, True)):
+        k = np.arange(n)[:, None]
+        pts = orbit[np.arange(n) % 56] + 0.3 * 0.97 ** k * np.array([1.0, 0.5])
+        c = A.contraction(pts, 56)
+        assert (c is None) if ok is None else c.contracting, n
+    flip = flip_transient()
+    assert A.decision(flip, lle=-0.0006)[:2] == ("periodic", 1)
+    assert A.decision(flip, lle=0.005)[:2] == ("periodic", 2)          # the tolerance period, not the limit
+    assert A.decision(flip, lle=0.005, lle_error=0.0001)[0] == "chaotic"

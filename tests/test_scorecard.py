@@ -177,6 +177,19 @@ def test_flip_neighbourhood_is_labelled_by_one_rule_everywhere():
     assert m.label == "P1" and m.rate == pytest.approx(0.998127, abs=2e-6)
 
 
+def test_block_exponents_are_aligned():
+    """Each exponent block starts after LLE_ALIGN periods of tangent alignment: unaligned 100-period blocks gave
+    a stable P1 (light load, Omega = 1.92, contracting at 0.9977 per period) a positive exponent +0.0020 with a tiny spread,
+    i.e. 'chaos' by the bound; aligned, it is -0.0007, the P1's own log|mu| / T."""
+    spec = sc_batch.Spec(paper_params("light"), "Omega", 1.92)
+    for res in (sc.QUICK, sc.PUBLICATION):
+        b = sc_batch.Batch(res)
+        key = b.want(spec)
+        b.run()
+        st = b.get(key)
+        assert st.label == "P1" and -0.0012 < st.lle < -0.0003 and st.confirmed
+
+
 def test_batch_exponent_has_its_spread():
     """A non-periodic point carries the exponent as the mean of LLE_BLOCKS blocks and its standard error;
     the weakly chaotic heavy-load window (zeta = 0.0097-0.0102, exponents ~0.01) is chaos by the bound

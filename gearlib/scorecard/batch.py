@@ -10,8 +10,8 @@ baselines (``gearlib.baselines``).
 The state of a point, from its initial state (the paper's X = X' = 0 unless the diagnosis asks for
 another): Poincare points over ``record`` periods after ``transient`` periods; for a point whose motion is
 needed and whose points do not repeat, the largest Lyapunov exponent from the final state, as the mean of
-``LLE_BLOCKS`` consecutive blocks of ``lle_periods / LLE_BLOCKS`` periods, and its standard error (block
-spread / sqrt(blocks)); the label by ``analysis.decision`` (the one rule of ``classify`` and
+``LLE_BLOCKS`` consecutive blocks of ``lle_periods / LLE_BLOCKS`` periods (each after ``LLE_ALIGN`` periods of
+tangent alignment), and its standard error (block spread / sqrt(blocks)); the label by ``analysis.decision`` (the one rule of ``classify`` and
 ``sweep_labels``); a label that is the limit of a still-contracting record is confirmed by the multipliers
 of that orbit (``orbit_multipliers``); the impact state from the integrator's extremes
 (``analysis.impact_state``). Under another integrator than gearlib's there is no tangent dynamics: the
@@ -29,7 +29,7 @@ from ..analysis import MAX_PERIOD, PERIOD_RTOL, decision, detect_period, impact_
 from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, monodromy, run_batch
 from ..model import FLOAT_FIELDS, Params
 from ..validate import number
-from .settings import LLE_BLOCKS
+from .settings import LLE_ALIGN, LLE_BLOCKS
 from .statements import loads, values
 
 __all__ = ["Spec", "State", "Batch", "SetupMemo", "point_spec", "fig5_specs", "request", "orbit_multipliers",
@@ -241,9 +241,9 @@ class Batch:
             x, v = final[idx[sel], 0].copy(), final[idx[sel], 1].copy()
             blocks = np.empty((B, sel.size))
             for j in range(B):
-                blocks[j] = lyapunov_many(sub, x, v, transient=0, periods=per, steps_per_period=S)
+                blocks[j] = lyapunov_many(sub, x, v, transient=LLE_ALIGN, periods=per, steps_per_period=S)
                 if j < B - 1:
-                    r = run_batch(sub, x, v, transient=per - 1, periods=1, steps_per_period=S)
+                    r = run_batch(sub, x, v, transient=LLE_ALIGN + per - 1, periods=1, steps_per_period=S)
                     x, v = r["final"][:, 0].copy(), r["final"][:, 1].copy()
             ok = np.all(np.isfinite(blocks), axis=0)
             lle[idx[sel]] = np.where(ok, blocks.mean(axis=0), np.nan)

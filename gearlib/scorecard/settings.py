@@ -13,7 +13,7 @@ from ..validate import choice
 
 __all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
            "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
-           "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "JUMP_TOLERANCE", "JUMP_FACTOR",
+           "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "LLE_ALIGN", "JUMP_TOLERANCE", "JUMP_FACTOR",
            "JUMP_MIN_STEP", "CAUSES", "HEAVY_LOADS"]
 
 #: Integrators a batch can run on: gearlib's engine (phase-aligned RK4 with located crossings, the
@@ -88,6 +88,11 @@ MIN_SCAN = 21
 RANGE_FRACTION = 0.9
 #: Blocks of the Lyapunov averaging: the exponent is their mean, its error their spread / sqrt(blocks).
 LLE_BLOCKS = 8
+#: Mesh periods of tangent alignment before each block (not averaged): a tangent vector started in a fixed
+#: direction grows or shrinks once by the non-normality of the map before it follows the largest multiplier;
+#: unaligned 100-period blocks gave +0.0020 for a stable P1 (light load, Omega = 1.92, exponent -0.00066 with
+#: 20 to 200 periods of alignment, and over 4000 periods).
+LLE_ALIGN = 20
 
 #: Publication resolution (the notebooks' default) and the quick resolution (CI, identification).
 PUBLICATION = Resolution()
