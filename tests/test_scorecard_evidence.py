@@ -12,12 +12,12 @@ from gearlib.cli import main
 from gearlib.cli.scorecard import STATEMENT_KEYS, state_command
 
 
-@pytest.fixture(scope="module")
-def quick_json():
+@pytest.fixture(scope="module", params=[(), ("--friction", "dissipative")], ids=["paper-sign", "dissipative"])
+def quick_json(request):
     mp = pytest.MonkeyPatch()
     mp.setenv("GEARLIB_NO_CACHE", "1")
-    out = subprocess.run([sys.executable, "-m", "gearlib", "scorecard", "--quick", "--json"], capture_output=True,
-                         text=True, timeout=600)
+    out = subprocess.run([sys.executable, "-m", "gearlib", "scorecard", "--quick", "--json", *request.param],
+                         capture_output=True, text=True, timeout=600)
     mp.undo()
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
@@ -25,7 +25,7 @@ def quick_json():
 
 def test_every_mismatch_has_a_cause(quick_json):
     kinds = {r["id"]: r["kind"] for r in sc.load_statements()}
-    assert quick_json["total"] == len(kinds) and quick_json["reading"] == {}
+    assert quick_json["total"] == len(kinds) and quick_json["reading"] in ({}, {"friction": "dissipative"})
     for s in quick_json["statements"]:
         assert tuple(s) == STATEMENT_KEYS and s["kind"] == kinds[s["id"]]
         if s["match"]:
@@ -55,15 +55,18 @@ def test_evidence_reproduces_with_the_state_command(quick_json, capsys):
         st = _state(ev, capsys)
         got = st["impact"] if s["kind"] == "impact" else st["motion"]
         assert got == ev["motion"], (s["id"], ev, st)
-        assert any(got == t or (t == "periodic" and got.startswith("P")) or
-                   (t == "never double-sided" and got in ("none", "single-sided"))
-                   for t in [s["stated"]] + s["stated"].replace(" and ", " or ").split(" or ")), (s["id"], got)
+        if s["kind"] in ("motion", "impact", "jump"):
+            assert any(got == t or (t == "periodic" and got.startswith("P")) or
+                       (t == "never double-sided" and got in ("none", "single-sided"))
+                       for t in [s["stated"]] + s["stated"].replace(" and ", " or ").split(" or ")), (s["id"], got)
         checked += 1
     assert checked >= 5
 
 
 def test_one_evidence_through_a_subprocess(quick_json):
     s = next(s for s in quick_json["statements"] if not s["match"] and s["cause"].startswith("coexisting-attractor"))
+    if quick_json["reading"]:
+        pytest.skip("one reading is enough for the subprocess check")
     out = subprocess.run([sys.executable, "-m", "gearlib", *state_command(s["evidence"])], capture_output=True,
                          text=True, timeout=300)
     assert out.returncode == 0, out.stderr

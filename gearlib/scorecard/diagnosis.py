@@ -357,7 +357,7 @@ class Diagnosis:
             sa, sb = self.batch.get(g[a]), self.batch.get(g[b])
             if sa.ptp > sb.ptp:
                 p = fig5_specs(self.batch.base_of, self.setup)["X"].base.replace(Omega=rounded(om))
-                ev = evidence(p, "light", 0.0, 0.0, self.batch.get(g["X"]).label)
+                ev = evidence(p, "light", 0.0, 0.0, reproduce(p).label)   # the point of X there, as state runs it
                 return "reading", (f"{a} > {b} at the Fig. 5 operating point Omega = {fmt(om)} "
                                    f"({(sa.ptp - sb.ptp) / sb.ptp:+.2%}); Fig. 5's operating point is not printed"), ev
         for name, alt in self.readings.items():
