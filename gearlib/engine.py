@@ -106,6 +106,23 @@ def _tables_cached(gear, stiffness, friction, damping, mu, steps_per_period):
     return grid, K, D, C, Sn
 
 
+@lru_cache(maxsize=64)
+def _step_lengths_cached(grid_bytes):
+    grid = np.frombuffer(grid_bytes)
+    du = grid[1:] - grid[:-1]
+    vals, idx = np.unique(du, return_inverse=True)
+    for a in (vals, idx):
+        a.setflags(write=False)
+    return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(vals)
+
+
+def step_lengths(grid):
+    """step_lengths(grid) -> (du_idx (S,), du_val (nd,)): the distinct step lengths grid[j+1] - grid[j] of a
+    phase grid and the index of each step's length (the sweep kernel computes h = du T once per chunk for
+    each distinct length)."""
+    return _step_lengths_cached(np.ascontiguousarray(grid, dtype=float).tobytes())
+
+
 def step_tables(params, steps_per_period: int = STEPS_PER_PERIOD):
     """step_tables(params, steps_per_period=256) -> (grid, K, D, C, Sn)
 
@@ -185,9 +202,13 @@ def run_batch(points, x0, v0, *, transient: int, periods: int, steps_per_period:
         fin = np.empty((n, 2))
         sX = np.full((n, nsq), np.nan)
         sV = np.full((n, nsq), np.nan)
+        du_idx, du_val = step_lengths(grid)
+        none = np.empty((n, 0))
+        redo = np.empty((n, 3), np.int64)
         _k.run_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                      grid, K, D, C, Sn, transient, periods, sj, sth, int(series_periods), pX, pV, ext, st, fin,
-                      sX, sV, _k.chunk_size(n, _k.numba_threads()))
+                      grid, K, D, C, Sn, du_idx, du_val, transient, periods, sj, sth, int(series_periods),
+                      pX, pV, ext, st, fin, sX, sV, none, none, redo, _k.chunk_size(n, _k.numba_threads()))
+        out.setdefault("redo", np.zeros((P, 3), np.int64))[idx] = redo
         for key, a in (("poincare_X", pX), ("poincare_V", pV), ("extremes", ext), ("status", st),
                        ("final", fin), ("series_X", sX), ("series_V", sV)):
             out[key][idx] = a

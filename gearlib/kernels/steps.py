@@ -267,6 +267,31 @@ def _may_cross(xx, xn, vv, vn, h, bb):
     return ((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb)) or _turns_near_kink(xn, vv, vn, h, bb)
 
 
+#: Rounding margin of ``_crosses`` (per unit of 1 + b): the hull of the step's cubic is widened by this much so
+#: that rounding in the test itself never hides a crossing that the scalar location would find.
+CROSSING_MARGIN = 1e-12
+
+
+@njit(cache=True, inline="always")
+def _crosses(xx, xn, vv, vn, h3, b2, m2):
+    """True if the cubic Hermite interpolant H of the step (X = xx, xn and X' = vv, vn at its ends, step
+    h = 3 h3) can reach |X| = b on [0, 1]: branch-free, no division.
+
+    H is a cubic with Bernstein coefficients xx, xx + h vv/3, xn - h vn/3, xn, so it lies in [lo, hi],
+    the range of these four numbers (convex hull property). That interval contains +b or -b iff
+    |2b - |lo + hi|| <= hi - lo (b2 = 2b; m2 = 2 x the rounding margin is added to the right side).
+    A step that ends in another region of f is always caught (its ends are in the interval); a step whose
+    cubic leaves its region and comes back is caught when its turning point reaches +-b; the hull
+    overestimates how far the cubic turns by at most a factor ~2, so a step is flagged without a crossing
+    only when it turns within about that distance of +-b (measured: 0 - 2 of ~1e6 flagged steps per
+    1000-point diagram, docs/engine.md)."""
+    p1 = _fma(h3, vv, xx)
+    p2 = _fma(-h3, vn, xn)
+    lo = min(min(xx, xn), min(p1, p2))
+    hi = max(max(xx, xn), max(p1, p2))
+    return abs(b2 - abs(lo + hi)) <= (hi - lo) + m2
+
+
 @njit(cache=True, inline="always")
 def _may_recross(x, xn, v, vn, h, b):
     """After a located crossing (x on the kink, to RK4 accuracy): True if the rest of the step may cross
@@ -372,3 +397,23 @@ def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C
     xn, vn, k1, _x2, _x3, _x4 = _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1,
                                             C0, Cm, C1, S0, Sm, S1)
     return xn, vn, k1
+
+
+@njit(cache=True, inline="always")
+def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
+    """The arithmetic of ``_rk4_stages`` with its per-point and per-step factors supplied: hh = h/2,
+    hs = h/6, nb = -b, c = 2 zeta D and g = Fm + Fa Omega^2 cos(.) at the step's start, midpoint and end
+    (bit for bit the same operations, so the sweep kernel can hoist them out of its inner loop).
+    Returns (X, X', k1, f(X) at the start)."""
+    f0 = xx - max(nb, min(xx, bb))
+    k1 = _fma(-K0, f0, _fma(-c0, vv, g0))
+    x2 = _fma(hh, vv, xx)
+    v2 = _fma(hh, k1, vv)
+    k2 = _fma(-Km, x2 - max(nb, min(x2, bb)), _fma(-cm, v2, gm))
+    x3 = _fma(hh, v2, xx)
+    v3 = _fma(hh, k2, vv)
+    k3 = _fma(-Km, x3 - max(nb, min(x3, bb)), _fma(-cm, v3, gm))
+    x4 = _fma(h, v3, xx)
+    v4 = _fma(h, k3, vv)
+    k4 = _fma(-K1, x4 - max(nb, min(x4, bb)), _fma(-c1, v4, g1))
+    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1, f0

@@ -1,33 +1,184 @@
 """The sweep kernel: many points integrated together on the phase grid (``run_points``).
 
-All points advance together, the inner loop over points (vectorised by LLVM), in parallel over chunks of
-points. A point whose step may cross a kink (ends in different regions, or X' changes sign near +-b) is
-redone by the scalar path (``steps.step_point``, inlined). Every point is computed by the same arithmetic
-whatever the chunking, vector width or thread count, so results are bit-identical.
+All points advance together, the inner loop over points (vectorised by LLVM: 8 points per AVX-512
+instruction), in parallel over chunks of points. Per step every point takes the plain RK4 step and the
+exact crossing test ``steps._crosses`` (does the step's cubic Hermite reach |X| = b?); only the points
+whose step really crosses are redone by the scalar path (``steps.step_point``: locate the crossing and
+split the step). Every point is computed by the same arithmetic whatever the chunking, vector width or
+thread count, so results are bit-identical.
+
+The vector pass is kept lean (docs/engine.md): per-point factors of the step (h, h/2, h/6 for each
+distinct step length of the grid, -b, 2b) are computed once per chunk; 2 zeta D is one scalar per step
+when the chunk shares zeta; the sin(phi) term of the forcing is left out when every point has phi = 0
+(As = 0: the same bits, fma(-0, S, Fm) = Fm); the step start of every point is stored unconditionally (a store
+port is free; a masked store costs vector instructions).
+
+In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside every step
+that turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it
+was given): such steps without a crossing go to a light scalar path that only evaluates the turning point.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
 
-from .steps import DIVERGENCE_LIMIT, _f, _herm, _may_cross, _rk4_plain, step_point
+from .steps import (CROSSING_MARGIN, DIVERGENCE_LIMIT, _crosses, _f, _first_crossing, _fma, _herm, _may_cross,
+                    _rk4_core, _turns_near_kink, step_point)
 
 
-@njit(cache=True, parallel=True)
-def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
-               sj, sth, n_series, out_pX, out_pV, out_ext, out_status, out_final, out_sX, out_sV, chunk):
+@njit(cache=True, inline="always")
+def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """2 zeta D and the forcing at the step's start, midpoint and end for point p (same bits as
+    ``steps._rk4_stages``)."""
+    if zu:
+        c0 = c0s
+        cm = cms
+        c1 = c1s
+    else:
+        zz = zl[p]
+        c0 = zz * D0
+        cm = zz * Dm
+        c1 = zz * D1
+    fm = fl[p]
+    ac = acl[p]
+    if phi0:
+        g0 = _fma(ac, C0, fm)
+        gm = _fma(ac, Cm, fm)
+        g1 = _fma(ac, C1, fm)
+    else:
+        nas = -asl[p]
+        g0 = _fma(ac, C0, _fma(nas, S0, fm))
+        gm = _fma(ac, Cm, _fma(nas, Sm, fm))
+        g1 = _fma(ac, C1, _fma(nas, S1, fm))
+    return c0, cm, c1, g0, gm, g1
+
+
+@njit(cache=True, inline="always")
+def _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, zu, phi0):
+    """Transient periods, one point: the RK4 step and the crossing test; True if the step may cross.
+    Per-point arrays: h, h/2, h/6 of this step, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As;
+    tb = the step's scalars (2 zeta D if shared, K, D, cos and sin at the step's start, midpoint, end)."""
+    c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    xx = x[p]
+    vv = v[p]
+    xs[p] = xx
+    vs[p] = vv
+    hh = hhr[p]
+    hs = hsr[p]
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
+                                     C0, Cm, C1, S0, Sm, S1)
+    xn, vn, k1, f0 = _rk4_core(xx, vv, hr[p], hh, hs, bl[p], nbl[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    x[p] = xn
+    v[p] = vn
+    cc = _crosses(xx, xn, vv, vn, hs + hs, b2l[p], m2l[p])
+    cand[p] = cc
+    return cc
+
+
+@njit(cache=True, inline="always")
+def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, zu, phi0):
+    """Recorded periods, one point: ``_lane_plain`` (h/2, -b, 2b and h/3 derived here: LLVM does not
+    vectorise the loop with all those arrays and these four more) plus the node extremes of X and of the
+    load Fk = K f(X) just after the step's start and just before its end; cand bit 1 marks a step whose X'
+    changes sign (the scalar path checks its turning point against the kink, ``steps._turns_near_kink``,
+    and puts it into the extremes). True if either bit is set."""
+    c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    xx = x[p]
+    vv = v[p]
+    xs[p] = xx
+    vs[p] = vv
+    h = hr[p]
+    hh = 0.5 * h  # the bits of hhr[p]
+    hs = hsr[p]
+    bb = bl[p]
+    nb = -bb
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
+                                     C0, Cm, C1, S0, Sm, S1)
+    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    x[p] = xn
+    v[p] = vn
+    fk = K1 * (xn - max(nb, min(xn, bb)))   # load just before the end of the step
+    fk0 = K0 * f0                           # and just after its start (after a stiffness jump)
+    xmin[p] = min(xmin[p], xn)
+    xmax[p] = max(xmax[p], xn)
+    fmin[p] = min(fmin[p], min(fk, fk0))
+    fmax[p] = max(fmax[p], max(fk, fk0))
+    cc = _crosses(xx, xn, vv, vn, hs + hs, bb + bb, m2l[p])
+    turn = vv * vn <= 0.0
+    cand[p] = np.uint8(cc) | (np.uint8(turn) << np.uint8(1))
+    return cc | turn
+
+@njit(cache=True, inline="always")
+def _plain_zu_phi0(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, True)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _plain_zu(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, False)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _plain_gen(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, False, False)
+    return anyc
+
+
+
+@njit(cache=True, inline="always")
+def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, True, True)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, True, False)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, False, False)
+    return anyc
+
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, n_trans, n_rec,
+               sj, sth, n_series, out_pX, out_pV, out_ext, out_status, out_final, out_sX, out_sV,
+               out_tX, out_tV, out_redo, chunk):
     """Integrate P points for n_trans + n_rec mesh periods on the phase grid.
 
     Per point p: T = 2 pi/Omega (mesh period in tau), z2 = 2 zeta, Fm, Ac = Fa Omega^2 cos(phi),
-    As = Fa Omega^2 sin(phi), b. Tables K, D, C, Sn (S, 3) as from ``coefficient_tables``.
+    As = Fa Omega^2 sin(phi), b. Tables K, D, C, Sn (S, 3) as from ``coefficient_tables``; du_idx (S,)
+    the index of each step's length grid[j+1] - grid[j] in du_val (its distinct values).
     Outputs: Poincare X, V at the start of each recorded period (P, n_rec); out_ext (P, 4) = x_min, x_max,
     Fk_min, Fk_max over the recorded periods (nodes, located crossings and interpolated turning points);
     out_status (P,) 0 ok / 1 diverged; out_final (P, 2); series X, V (P, n_series*Q) at the sample
-    positions (sj, sth) over the last n_series periods.
+    positions (sj, sth) over the last n_series periods; out_tX, out_tV (P, n_trans) the Poincare points of
+    the transient periods (or (P, 0): not recorded); out_redo (P, 3): steps redone by the scalar path, of
+    them steps with a located crossing, and turning-point-only steps of the recorded periods.
     """
     P = X0.size
     S = grid.size - 1
     Q = sj.size
+    nd = du_val.size
+    strobe = out_tX.shape[1] > 0
     nchunks = (P + chunk - 1) // chunk
     for c in prange(nchunks):
         lo = c * chunk
@@ -35,23 +186,48 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
         n = hi - lo
         x = X0[lo:hi].copy()
         v = V0[lo:hi].copy()
+        xs = np.empty(n)  # the start of the current step (the scalar path redoes a step from it)
+        vs = np.empty(n)
         Tl = T[lo:hi].copy()
         zl = z2[lo:hi].copy()
         fl = Fm[lo:hi].copy()
         acl = Ac[lo:hi].copy()
         asl = As[lo:hi].copy()
         bl = b[lo:hi].copy()
-        xs = np.empty(n)
-        vs = np.empty(n)
-        a0 = np.empty(n)
+        nbl = np.empty(n)
+        b2l = np.empty(n)
+        m2l = np.empty(n)
+        zu = True
+        phi0 = True
+        for p in range(n):
+            nbl[p] = -bl[p]
+            b2l[p] = 2.0 * bl[p]
+            m2l[p] = 2.0 * CROSSING_MARGIN * (1.0 + bl[p])
+            zu = zu and zl[p] == zl[0]
+            phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
+        # h, h/2, h/6 of every point for every distinct step length (the bits of du * T, 0.5 h, h / 6)
+        hT = np.empty((nd, n))
+        hhT = np.empty((nd, n))
+        hsT = np.empty((nd, n))
+        for k in range(nd):
+            for p in range(n):
+                h = du_val[k] * Tl[p]
+                hT[k, p] = h
+                hhT[k, p] = 0.5 * h
+                hsT[k, p] = h * (1.0 / 6.0)
+        hr = np.empty(n)
+        hhr = np.empty(n)
+        hsr = np.empty(n)
+        kd_cur = -1
         nw = (n + 7) // 8
-        cand = np.zeros(8 * nw, np.uint8)  # candidate flags, scanned 8 at a time through cw
+        cand = np.zeros(8 * nw, np.uint8)  # bit 0 crossing, bit 1 turning point near the kink; via cw 8 at a time
         cw = cand.view(np.uint64)
         dead = np.zeros(n, np.bool_)
         xmin = np.empty(n)
         xmax = np.empty(n)
         fmin = np.empty(n)
         fmax = np.empty(n)
+        redo = np.zeros((n, 3), np.int64)
         ext = np.empty(3)
         for per in range(n_trans + n_rec):
             rec = per >= n_trans
@@ -66,88 +242,114 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 for p in range(n):
                     out_pX[lo + p, k_rec] = x[p] if not dead[p] else np.nan
                     out_pV[lo + p, k_rec] = v[p] if not dead[p] else np.nan
+            elif strobe:
+                for p in range(n):
+                    out_tX[lo + p, per] = x[p] if not dead[p] else np.nan
+                    out_tV[lo + p, per] = v[p] if not dead[p] else np.nan
             s_on = rec and (per >= n_trans + n_rec - n_series)
             s_base = (per - (n_trans + n_rec - n_series)) * Q
             q = 0
             for j in range(S):
                 du = grid[j + 1] - grid[j]
                 u0 = grid[j]
+                kd = du_idx[j]
+                if kd != kd_cur:  # this step's h, h/2, h/6 into the arrays the vector pass reads
+                    kd_cur = kd
+                    for p in range(n):
+                        hr[p] = hT[kd, p]
+                        hhr[p] = hhT[kd, p]
+                        hsr[p] = hsT[kd, p]
                 K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
                 D0 = D[j, 0]; Dm = D[j, 1]; D1 = D[j, 2]
                 C0 = C[j, 0]; Cm = C[j, 1]; C1 = C[j, 2]
                 S0 = Sn[j, 0]; Sm = Sn[j, 1]; S1 = Sn[j, 2]
-                anyc = False
+                z0 = zl[0]
+                c0s = z0 * D0
+                cms = z0 * Dm
+                c1s = z0 * D1
+                tb = (c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                 if rec:
-                    for p in range(n):  # vectorised pass: plain RK4 for every point, node extremes
-                        xx = x[p]
-                        vv = v[p]
-                        h = du * Tl[p]
-                        bb = bl[p]
-                        xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
-                                                K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        x[p] = xn
-                        v[p] = vn
-                        fk = K1 * _f(xn, bb)    # load just before the end of the step
-                        fk0 = K0 * _f(xx, bb)   # and just after its start (after a stiffness jump)
-                        xmin[p] = min(xmin[p], xn)
-                        xmax[p] = max(xmax[p], xn)
-                        fmin[p] = min(fmin[p], min(fk, fk0))
-                        fmax[p] = max(fmax[p], max(fk, fk0))
-                        cc = _may_cross(xx, xn, vv, vn, h, bb)
-                        if s_on or cc:  # the step start: for the samples (all) or the redo (candidates)
-                            xs[p] = xx
-                            vs[p] = vv
-                        if s_on:
-                            a0[p] = k1
-                        cand[p] = cc
-                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
+                    if zu and phi0:
+                        anyc = _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl,
+                                            asl, tb)
+                    elif zu:
+                        anyc = _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl,
+                                       tb)
+                    else:
+                        anyc = _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl,
+                                        tb)
+                elif zu and phi0:
+                    anyc = _plain_zu_phi0(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                elif zu:
+                    anyc = _plain_zu(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 else:
-                    for p in range(n):  # vectorised pass: plain RK4 for every point (no samples: no a0)
-                        xx = x[p]
-                        vv = v[p]
-                        h = du * Tl[p]
-                        bb = bl[p]
-                        xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
-                                                K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        x[p] = xn
-                        v[p] = vn
-                        cc = _may_cross(xx, xn, vv, vn, h, bb)
-                        if cc:  # only a candidate's step is redone from its start (a masked store)
-                            xs[p] = xx
-                            vs[p] = vv
-                        cand[p] = cc
-                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
+                    anyc = _plain_gen(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 if anyc:  # scalar path: locate crossings and split those steps
                     for w in range(nw):
                         if cw[w] == 0:
                             continue
                         for p in range(8 * w, min(8 * w + 8, n)):
-                            if cand[p] == 0 or dead[p]:
+                            flag = cand[p]
+                            if flag == 0 or dead[p]:
                                 continue
+                            h = hr[p]
+                            bb = bl[p]
+                            if flag == 2:
+                                # X' changes sign, no crossing: if the turning point is near the kink by the
+                                # bound of steps._turns_near_kink, the scalar location would return the vector
+                                # result and put the cubic's turning point into the extremes
+                                xx = xs[p]
+                                vv = vs[p]
+                                if not _turns_near_kink(x[p], vv, v[p], h, bb):
+                                    continue
+                                s, e1, e2 = _first_crossing(xx, x[p], h * vv, h * v[p], bb, 1e-9)
+                                if s < 0.0 or s >= 1.0 - 1e-12:
+                                    redo[p, 2] += 1
+                                    if e1 >= 0.0:
+                                        y = _herm(xx, x[p], h * vv, h * v[p], e1)
+                                        xmin[p] = min(xmin[p], y)
+                                        xmax[p] = max(xmax[p], y)
+                                    if e2 >= 0.0:
+                                        y = _herm(xx, x[p], h * vv, h * v[p], e2)
+                                        xmin[p] = min(xmin[p], y)
+                                        xmax[p] = max(xmax[p], y)
+                                    continue
+                                # (a crossing the vector test did not flag: never expected; split it anyway)
+                            # the old vector test's verdict (steps._may_cross): a step it did not flag kept the
+                            # vector result and no turning point in the extremes; keep that where nothing crosses
+                            flagged_before = _may_cross(xs[p], x[p], vs[p], v[p], h, bb)
                             ext[0] = np.inf
                             ext[1] = -np.inf
-                            xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, du * Tl[p], j, u0, du,
-                                                          K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
+                            xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, h, j, u0, du,
+                                                          K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bb, False, ext,
                                                           x[p], v[p], True)
                             x[p] = xn
                             v[p] = vn
-                            fk = K1 * _f(xn, bl[p])
-                            xmin[p] = min(min(xmin[p], ext[0]), xn)
-                            xmax[p] = max(max(xmax[p], ext[1]), xn)
-                            fmin[p] = min(fmin[p], fk)
-                            fmax[p] = max(fmax[p], fk)
-                            if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
-                                fmin[p] = min(fmin[p], 0.0)
-                                fmax[p] = max(fmax[p], 0.0)
+                            redo[p, 0] += 1
+                            if ext[2] > 0.0:
+                                redo[p, 1] += 1
+                            if rec and (ext[2] > 0.0 or flagged_before):
+                                fk = K1 * _f(xn, bb)
+                                xmin[p] = min(min(xmin[p], ext[0]), xn)
+                                xmax[p] = max(max(xmax[p], ext[1]), xn)
+                                fmin[p] = min(fmin[p], fk)
+                                fmax[p] = max(fmax[p], fk)
+                                if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
+                                    fmin[p] = min(fmin[p], 0.0)
+                                    fmax[p] = max(fmax[p], 0.0)
                 if s_on:
                     while q < Q and sj[q] == j:
                         th = sth[q]
                         for p in range(n):
                             P_ = lo + p
                             h = du * Tl[p]
+                            # the first stage's acceleration of the step, as in the vector pass
+                            _c0, _cm, _c1, g0, _gm, _g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s,
+                                                                 D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
+                            k1 = _fma(-K0, xs[p] - max(nbl[p], min(xs[p], bl[p])), _fma(-_c0, vs[p], g0))
                             a1 = fl[p] + acl[p] * C1 - asl[p] * S1 - zl[p] * D1 * v[p] - K1 * _f(x[p], bl[p])
                             out_sX[P_, s_base + q] = _herm(xs[p], x[p], h * vs[p], h * v[p], th) if not dead[p] else np.nan
-                            out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * a0[p], h * a1, th) if not dead[p] else np.nan
+                            out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * k1, h * a1, th) if not dead[p] else np.nan
                         q += 1
             for p in range(n):  # divergence check once per mesh period
                 xx = x[p]
@@ -165,3 +367,5 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             out_ext[lo + p, 1] = xmax[p] if not dead[p] else np.nan
             out_ext[lo + p, 2] = fmin[p] if not dead[p] else np.nan
             out_ext[lo + p, 3] = fmax[p] if not dead[p] else np.nan
+            for k in range(3):
+                out_redo[lo + p, k] = redo[p, k]
