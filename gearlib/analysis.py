@@ -32,6 +32,12 @@ Named constants (module top) and why they have the values they have
     LLE is available (``sweep_labels`` without an ``lle`` variable, or ``lle`` = nan).
 ``MAX_PERIOD = 64``
     Largest period searched. Periods above it are reported as non-periodic.
+``CONVERGED_RTOL = 1e-10``, ``CONVERGED_WINDOW = 8``
+    ``converged_period`` (the stopping rule of the adaptive transient, ``transient="auto"``): a sequence
+    has converged to period n when each of its last max(2n, 8) points repeats the point n earlier to
+    1e-10 of the orbit size. That is four orders below ``PERIOD_RTOL``: the points still move by at most
+    1e-10/(1 - |rho|) for a contraction rho per n periods, below the labelling tolerance unless
+    |rho| > 0.9999, i.e. unless the orbit would not have converged in thousands of periods anyway.
 """
 from __future__ import annotations
 
@@ -45,7 +51,7 @@ __all__ = [
     "IMPACT_STATES", "MOTION_KINDS",
     "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
     "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "unresolved", "n_distinct",
-    "MARGINAL_EXTENSION",
+    "MARGINAL_EXTENSION", "CONVERGED_RTOL", "CONVERGED_WINDOW", "converged_period",
 ]
 
 LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau
@@ -54,6 +60,8 @@ PERIOD_RTOL_LOOSE = 1e-3        # classify: second try when lle < -LLE_CHAOS_THR
 K01_CHAOS_THRESHOLD = 0.5       # 0-1 test split when no LLE is available
 MAX_PERIOD = 64
 ZERO_ONE_SEED = 20190101        # fixed seed of the random c values of the 0-1 test (reproducible K)
+CONVERGED_RTOL = 1e-10          # converged_period: repeat tolerance, relative to max(1, spread)
+CONVERGED_WINDOW = 8            # converged_period: at least this many repeats (and at least 2n)
 
 IMPACT_STATES = ("none", "single-sided", "double-sided")
 MOTION_KINDS = ("periodic", "quasi-periodic", "chaotic", "diverged")
@@ -340,6 +348,61 @@ def detect_period(poincare_X_V, max_period=MAX_PERIOD, rtol=PERIOD_RTOL, atol=0.
         if np.all(np.abs(P[p:] - P[:-p]) <= tol):
             return p
     return None
+
+
+def converged_period(X, V=None, max_period=MAX_PERIOD, rtol=CONVERGED_RTOL, window=CONVERGED_WINDOW):
+    """converged_period(X, V=None, max_period=64, rtol=1e-10, window=8) -> int array (P,) (or int)
+
+    Has a Poincare sequence converged to a periodic orbit? ``X`` (and ``V``): arrays (P, m) (or (m,)),
+    row i the last m Poincare points of sequence i, oldest first. For each row: the smallest n <=
+    max_period such that each of the last w = max(2 n, window) points agrees with the point n earlier,
+    |p_k - p_{k-n}| <= rtol * max(1, spread) for X and for V separately (spread: max - min of the
+    component over the last w + n points, as in ``detect_period``); 0 if there is none (not converged,
+    not periodic, too few points for any n, or non-finite points). The rule looks only at the row's own
+    points, so a decision never depends on how sequences are batched.
+
+    Used by the adaptive transient (``engine.run_batch(transient="auto")``): a point stops its transient
+    at the first check where this is non-zero. With rtol four orders below ``PERIOD_RTOL`` a stopped
+    point is labelled from converged points: the rule does not try to tell a slowly contracting sequence
+    near a flip (multiplier close to -1) from a period-2n orbit; at rtol = 1e-10 such a sequence still
+    moves by less than rtol / (1 - rho^2), below the labelling tolerance unless |rho| > 0.99995."""
+    X = np.asarray(X, dtype=float)
+    scalar = X.ndim == 1
+    X = np.atleast_2d(X)
+    comps = [X] if V is None else [X, np.atleast_2d(np.asarray(V, dtype=float))]
+    P, m = X.shape
+    if any(c.shape != (P, m) for c in comps):
+        raise ValueError(f"converged_period: X and V must have one shape, got {[c.shape for c in comps]}")
+    out = np.zeros(P, dtype=int)
+    nmax = min(int(max_period), m)
+    ns = np.arange(1, nmax + 1)
+    ns = ns[ns + np.maximum(2 * ns, int(window)) <= m]
+    if ns.size == 0:
+        return int(out[0]) if scalar else out
+    # screen: the last point repeats the point n earlier, for every n at once (the spread of the whole
+    # row bounds every window's, so the screen is never stricter than the test; NaN fails both)
+    cand = None
+    for c in comps:
+        spread = c.max(axis=1) - c.min(axis=1)
+        ok = np.abs(c[:, -1:] - c[:, m - 1 - ns]) <= rtol * np.maximum(1.0, spread)[:, None]
+        cand = ok if cand is None else cand & ok
+    todo = np.flatnonzero(cand.any(axis=1))
+    for k in np.flatnonzero(cand[todo].any(axis=0)):
+        todo = todo[out[todo] == 0]
+        if todo.size == 0:
+            break
+        n = int(ns[k])
+        rows = todo[cand[todo, k]]
+        if rows.size == 0:
+            continue
+        w = max(2 * int(n), int(window))
+        ok = np.ones(rows.size, dtype=bool)
+        for c in comps:
+            seg = c[rows, m - w - n:]
+            tol = rtol * np.maximum(1.0, seg.max(axis=1) - seg.min(axis=1))
+            ok &= np.all(np.abs(seg[:, n:] - seg[:, :-n]) <= tol[:, None], axis=1)
+        out[rows[ok]] = n
+    return int(out[0]) if scalar else out
 
 
 # ---------------------------------------------------------------------------------------------------------

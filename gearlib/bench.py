@@ -1,31 +1,36 @@
 """Benchmark of the integration engines (``make bench``, ``python -m gearlib bench --json [--quick]``).
 
-Measured in one run, on the same machine state, so the ratios are meaningful:
+Measured in one run, on the same machine state, so the ratios are meaningful (medians of interleaved
+repetitions; ``--quick`` takes fewer repetitions of the same diagrams):
 
-(a) scipy ``solve_ivp`` RK45 at rtol 1e-6 over whole trajectories of the paper's light-load Omega sweep (the
-    straightforward approach: one call over the run, a lean Python right-hand side with table look-up of the
-    coefficients, ``_baseline_rhs``), its time per
-    trajectory-period and the error of its Poincare points against a tight reference (``simulate`` with the
-    reference method: DOP853, rtol 1e-10, segmented at every jump and kink);
+(a) the peer baselines on trajectories of the paper's light-load Omega sweep (``BENCH_OMEGAS``: no impact,
+    single-sided P2, P5): scipy ``solve_ivp`` RK45 at rtol 1e-6 over whole trajectories (``baselines.rk45``)
+    with its time per trajectory-period, and the error of its Poincare points, of the uniform RK4
+    (``baselines.plain_rk4``, 256 steps per period) and of the fast engine against a tight reference
+    (``simulate`` with the reference method: DOP853, rtol 1e-10, segmented at every jump and kink);
 (b) the wall time of a 1000-point Omega sweep (light load, 0.05 <= Omega <= 2.2, 500 transient + 200
-    recorded mesh periods, 256 steps per period; the whole ``sweep()`` call, median of several runs,
-    compilation excluded; ``sweep_1000_integration_s`` is the integration alone) and the fast engine's error
-    on the trajectories of (a);
-(c) the ratio of (a)'s time per trajectory-period to (b)'s;
-(d) RK4 steps per second per core in (b).
+    recorded mesh periods, 256 steps per period; the whole ``sweep()`` call, compilation excluded;
+    ``sweep_1000_integration_s`` is the integration alone), and in the same repetitions the uniform RK4
+    baseline on the same diagram (``plain_rk4_1000_s``) and ``sweep(transient="auto")`` on the light- and
+    heavy-load diagrams (``auto_speedup_*`` = fixed / auto time, ``auto_labels_equal_*`` = points with the
+    same ``analysis.sweep_labels`` label and impact state as the fixed transient);
+(c) ratios: per trajectory-period against solve_ivp, per diagram against the uniform RK4;
+(d) RK4 steps per second per core and GFLOP/s of (b): FLOPS_PER_POINT_STEP x point-steps / sweep time.
 Errors are the largest Poincare-point difference divided by the orbit size (x_max - x_min).
 """
 from __future__ import annotations
 
 import statistics
 import time
+import warnings
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from . import kernels as _k
+from .baselines import plain_rk4, rk45
+from .engine import Points
 from .integrate import simulate
-from .model import coefficients, paper_params
+from .model import paper_params
 from .sweeps import sweep
 
 #: Trajectories of (a): periodic orbits of the light-load Omega sweep (no impact, single-sided P2, P5).
@@ -34,42 +39,15 @@ BENCH_TRANSIENT = 100
 BENCH_PERIODS = 40
 SWEEP_POINTS = 1000
 SWEEP_RANGE = (0.05, 2.2)
-
-
-#: Coefficient table points per mesh period for the solve_ivp baseline's right-hand side.
-BASELINE_TABLE = 4096
-
-
-def _baseline_rhs(params):
-    """A lean Python right-hand side of eq. (17) for the solve_ivp baseline: K(u) and D(u) by np.interp
-    from a table of ``model.coefficients`` on BASELINE_TABLE points per mesh period (no quadrature, no
-    per-call model evaluation), forcing and backlash with ``math``: what a careful user would write."""
-    import math
-
-    ug = np.arange(BASELINE_TABLE + 1) / BASELINE_TABLE
-    Kt, Dt = coefficients(params, np.minimum(ug, 1.0 - 1e-12))
-    Om, b, z2, Fm, A, ph = params.Omega, params.b, 2 * params.zeta, params.Fm, params.Fa * params.Omega**2, params.phi
-    c = Om / (2 * math.pi)
-
-    def f(t, y):
-        x, v = y
-        u = (t * c) % 1.0
-        fx = x - b if x > b else (x + b if x < -b else 0.0)
-        return (v, Fm + A * math.cos(Om * t + ph) - z2 * np.interp(u, ug, Dt) * v - np.interp(u, ug, Kt) * fx)
-    return f
-
-
-def _rk45(params, transient, periods):
-    """solve_ivp RK45, rtol 1e-6 (atol 1e-9), one call over the whole run with ``_baseline_rhs``; Poincare
-    points from the dense output at the strobe times."""
-    T = 2 * np.pi / params.Omega
-    t_end = (transient + periods) * T
-    tp = (transient + np.arange(periods)) * T
-    f = _baseline_rhs(params)
-    t0 = time.perf_counter()
-    sol = solve_ivp(f, (0.0, t_end), [0.0, 0.0], method="RK45", rtol=1e-6, atol=1e-9, t_eval=tp)
-    dt = time.perf_counter() - t0
-    return sol.y.T, dt
+SWEEP_TRANSIENT = 500
+SWEEP_PERIODS = 200
+SWEEP_STEPS = 256
+#: Floating-point operations per point-step of the sweep kernel's vector pass in the transient periods (the
+#: bulk of the work; shared zeta, phi = 0, the benchmark's case), counted in the generated AVX-512 assembly
+#: of that loop (8 point-steps per iteration): 23 FMA (2 each) + 6 adds + 6 subtracts, per lane; min, max,
+#: abs and compares not counted (docs/engine.md, "Work per step"). The same count for the kernel of branch
+#: house was 67 (24 FMA, 8 mul, 6 add, 5 sub).
+FLOPS_PER_POINT_STEP = 58
 
 
 def _err(points, ref):
@@ -77,47 +55,97 @@ def _err(points, ref):
     return float(np.max(np.abs(points - ref.poincare)) / scale)
 
 
+def _median(ts):
+    return statistics.median(ts)
+
+
+def _labels_equal(a, b):
+    from .analysis import sweep_labels
+
+    la, lb = sweep_labels(a), sweep_labels(b)
+    return int(np.sum((la.label.values == lb.label.values) & (la.impact.values == lb.impact.values)))
+
+
 def run(quick: bool = False, explore: bool = True) -> dict:
     """run(quick=False, explore=True) -> dict of measurements (see the module docstring)."""
     reps = 3 if quick else 7
     omegas = BENCH_OMEGAS[:2] if quick else BENCH_OMEGAS
-    base = paper_params("light")
-    out = {"threads": _k.numba_threads(), "quick": bool(quick)}
-    # warm-up: load / compile the kernels before any timing
-    simulate(base, 1, 1, method="fast")
-    sweep(base, "Omega", np.linspace(*SWEEP_RANGE, 16), transient=2, periods=2, progress=False)
-    # (a) + fast error on the same trajectories
-    t_ivp, e_ivp, e_fast, per_traj = [], [], [], []
+    light, heavy = paper_params("light"), paper_params("heavy")
+    values = np.linspace(*SWEEP_RANGE, SWEEP_POINTS)
+    out = {"threads": _k.numba_threads(), "quick": bool(quick), "repetitions": reps, "sweep_points": SWEEP_POINTS}
+    # warm-up: load / compile the kernels before any timing (short transients: no warning wanted)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        simulate(light, 1, 1, method="fast")
+        sweep(light, "Omega", values[:16], transient=2, periods=2, progress=False)
+        sweep(light, "Omega", values[:16], transient="auto", periods=2, progress=False)
+        plain_rk4(Points.of(light, Omega=values[:16]), 0.0, 0.0, transient=1, periods=1)
+    # (a) baselines and the fast engine on the same trajectories, against the reference
+    t_ivp, e_ivp, e_fast, e_plain, per_traj = [], [], [], [], []
     for Om in omegas:
-        p = base.replace(Omega=Om)
+        p = light.replace(Omega=Om)
         ref = simulate(p, BENCH_TRANSIENT, BENCH_PERIODS, method="reference")
-        pts, dt = _rk45(p, BENCH_TRANSIENT, BENCH_PERIODS)
-        t_ivp.append(dt / (BENCH_TRANSIENT + BENCH_PERIODS))
-        e_ivp.append(_err(pts, ref))
+        t0 = time.perf_counter()
+        r = rk45([p], [0.0], [0.0], transient=BENCH_TRANSIENT, periods=BENCH_PERIODS)
+        t_ivp.append((time.perf_counter() - t0) / (BENCH_TRANSIENT + BENCH_PERIODS))
+        e_ivp.append(_err(np.column_stack([r["poincare_X"][0], r["poincare_V"][0]]), ref))
+        q = plain_rk4([p], [0.0], [0.0], transient=BENCH_TRANSIENT, periods=BENCH_PERIODS, steps_per_period=SWEEP_STEPS)
+        e_plain.append(_err(np.column_stack([q["poincare_X"][0], q["poincare_V"][0]]), ref))
         fast = simulate(p, BENCH_TRANSIENT, BENCH_PERIODS, method="fast")
         e_fast.append(_err(fast.poincare, ref))
         per_traj.append({"Omega": Om, "solve_ivp_s_per_period": t_ivp[-1], "solve_ivp_error": e_ivp[-1],
-                         "fast_error": e_fast[-1]})
+                         "plain_rk4_error": e_plain[-1], "fast_error": e_fast[-1]})
     out["trajectories"] = per_traj
-    out["solve_ivp_s_per_traj_period"] = statistics.median(t_ivp)
+    out["solve_ivp_s_per_traj_period"] = _median(t_ivp)
     out["solve_ivp_error"] = max(e_ivp)
+    out["plain_rk4_error"] = max(e_plain)
     out["fast_error"] = max(e_fast)
-    # (b) the 1000-point sweep
-    values = np.linspace(*SWEEP_RANGE, SWEEP_POINTS)
-    times, integ = [], []
+    # (b) the 1000-point diagrams, interleaved repetitions
+    kw = dict(periods=SWEEP_PERIODS, steps_per_period=SWEEP_STEPS, progress=False)
+    pts = Points.of(light, Omega=values)
+    times, integ, plain, auto_l, fixed_h, auto_h = [], [], [], [], [], []
+    last = {}
     for _ in range(reps):
         t0 = time.perf_counter()
-        ds = sweep(base, "Omega", values, transient=500, periods=200, steps_per_period=256, progress=False)
-        times.append(time.perf_counter() - t0)  # the whole call: Params per point, kernel, Dataset
+        last["fixed_light"] = ds = sweep(light, "Omega", values, transient=SWEEP_TRANSIENT, **kw)
+        times.append(time.perf_counter() - t0)  # the whole call: points, kernel, Dataset
         integ.append(ds.attrs["elapsed_s"])     # the integration alone
+        t0 = time.perf_counter()
+        plain_rk4(pts, 0.0, 0.0, transient=SWEEP_TRANSIENT, periods=SWEEP_PERIODS, steps_per_period=SWEEP_STEPS)
+        plain.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        last["auto_light"] = sweep(light, "Omega", values, transient="auto", **kw)
+        auto_l.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        last["fixed_heavy"] = sweep(heavy, "Omega", values, transient=SWEEP_TRANSIENT, **kw)
+        fixed_h.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        last["auto_heavy"] = sweep(heavy, "Omega", values, transient="auto", **kw)
+        auto_h.append(time.perf_counter() - t0)
     out["sweep_times_s"] = times
-    out["sweep_1000_s"] = statistics.median(times)
-    out["sweep_1000_integration_s"] = statistics.median(integ)
-    per_tp = out["sweep_1000_s"] / (SWEEP_POINTS * 700)
-    out["fast_s_per_traj_period"] = per_tp
+    out["sweep_1000_s"] = _median(times)
+    out["sweep_1000_integration_s"] = _median(integ)
+    out["plain_rk4_times_s"] = plain
+    out["plain_rk4_1000_s"] = _median(plain)
+    out["ratio_vs_plain_rk4"] = out["plain_rk4_1000_s"] / out["sweep_1000_s"]
+    out["plain_rk4_error_ratio"] = out["plain_rk4_error"] / max(out["fast_error"], 1e-300)
+    out["sweep_auto_light_s"] = _median(auto_l)
+    out["sweep_heavy_s"] = _median(fixed_h)
+    out["sweep_auto_heavy_s"] = _median(auto_h)
+    out["auto_speedup_light"] = out["sweep_1000_s"] / out["sweep_auto_light_s"]
+    out["auto_speedup_heavy"] = out["sweep_heavy_s"] / out["sweep_auto_heavy_s"]
+    for load in ("light", "heavy"):
+        a = last[f"auto_{load}"]
+        out[f"auto_labels_equal_{load}"] = _labels_equal(last[f"fixed_{load}"], a)
+        out[f"auto_mean_transient_{load}"] = float(a["transient_periods"].mean())
     # (c), (d)
+    steps = SWEEP_POINTS * (SWEEP_TRANSIENT + SWEEP_PERIODS)
+    per_tp = out["sweep_1000_s"] / steps
+    out["fast_s_per_traj_period"] = per_tp
     out["ratio_vs_solve_ivp"] = out["solve_ivp_s_per_traj_period"] / per_tp
-    out["steps_per_s_per_core"] = SWEEP_POINTS * 700 * 256 / out["sweep_1000_s"] / out["threads"]
+    out["steps_per_s_per_core"] = steps * SWEEP_STEPS / out["sweep_1000_s"] / out["threads"]
+    out["flops_per_point_step"] = FLOPS_PER_POINT_STEP
+    out["gflops"] = FLOPS_PER_POINT_STEP * steps * SWEEP_STEPS / out["sweep_1000_s"] / 1e9
     if explore:
         try:
             from .explore import measure_update_ms
@@ -130,18 +158,27 @@ def run(quick: bool = False, explore: bool = True) -> dict:
 def format_report(r: dict) -> str:
     """Human-readable summary of ``run()``."""
     lines = [
-        f"threads: {r['threads']}{'  (quick)' if r['quick'] else ''}",
+        f"threads: {r['threads']}{'  (quick)' if r['quick'] else ''}, {r['repetitions']} repetitions",
         f"(a) solve_ivp RK45 rtol 1e-6: {r['solve_ivp_s_per_traj_period'] * 1e3:.3f} ms per trajectory-period, "
-        f"Poincare error {r['solve_ivp_error']:.2e} (relative to orbit size)",
+        f"Poincare error {r['solve_ivp_error']:.2e}; uniform RK4 error {r['plain_rk4_error']:.2e}; fast error "
+        f"{r['fast_error']:.2e} (relative to orbit size)",
         f"(b) 1000-point Omega sweep, 700 periods x 256 steps: median {r['sweep_1000_s']:.3f} s "
         f"(runs: {', '.join(f'{t:.3f}' for t in r['sweep_times_s'])}; integration alone "
-        f"{r['sweep_1000_integration_s']:.3f} s); fast error {r['fast_error']:.2e}",
+        f"{r['sweep_1000_integration_s']:.3f} s)",
+        f"    uniform RK4 (numba prange) on the same diagram: {r['plain_rk4_1000_s']:.3f} s, "
+        f"ratio {r['ratio_vs_plain_rk4']:.2f}; error ratio {r['plain_rk4_error_ratio']:.3g}",
+        f"    transient='auto': light {r['sweep_auto_light_s']:.3f} s (speedup {r['auto_speedup_light']:.2f}, "
+        f"mean transient {r['auto_mean_transient_light']:.0f}, labels equal {r['auto_labels_equal_light']}/{r['sweep_points']}); "
+        f"heavy {r['sweep_heavy_s']:.3f} -> {r['sweep_auto_heavy_s']:.3f} s (speedup {r['auto_speedup_heavy']:.2f}, "
+        f"mean transient {r['auto_mean_transient_heavy']:.0f}, labels equal {r['auto_labels_equal_heavy']}/{r['sweep_points']})",
         f"(c) ratio vs solve_ivp (time per trajectory-period): {r['ratio_vs_solve_ivp']:.0f}",
-        f"(d) RK4 steps per second per core: {r['steps_per_s_per_core']:.3e}",
+        f"(d) RK4 steps per second per core: {r['steps_per_s_per_core']:.3e}; {r['gflops']:.1f} GFLOP/s "
+        f"({r['flops_per_point_step']} flops per point-step)",
     ]
     for t in r["trajectories"]:
         lines.append(f"    Omega={t['Omega']}: solve_ivp {t['solve_ivp_s_per_period'] * 1e3:.3f} ms/period, "
-                     f"error {t['solve_ivp_error']:.2e}; fast error {t['fast_error']:.2e}")
+                     f"error {t['solve_ivp_error']:.2e}; uniform RK4 error {t['plain_rk4_error']:.2e}; "
+                     f"fast error {t['fast_error']:.2e}")
     if r.get("explore_update_ms") is not None:
         lines.append(f"explorer update (compute): median {r['explore_update_ms']:.1f} ms")
     return "\n".join(lines)

@@ -17,6 +17,7 @@ the batching, chunking or thread count, so results are bit-identical.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -27,14 +28,33 @@ from .model import FLOAT_FIELDS, Params, coefficients
 from .validate import choice, integer, number, numbers
 
 __all__ = ["STEPS_PER_PERIOD", "TRANSIENT", "PERIODS", "LLE_TRANSIENT", "LLE_PERIODS", "START_MODES",
-           "POINT_FIELDS", "TABLE_FIELDS", "Points", "step_tables", "point_arrays", "groups", "run_batch",
-           "run", "lyapunov_many", "largest_lyapunov", "monodromy", "check_state"]
+           "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES", "Points",
+           "step_tables", "steps_for", "point_arrays", "groups", "step_groups", "run_batch", "run",
+           "auto_transient", "check_transient", "transient_arg", "lyapunov_many", "largest_lyapunov", "monodromy",
+           "check_state"]
 
-#: RK4 steps per mesh period (split among the smooth segments of the mesh cycle).
+#: RK4 steps per mesh period (split among the smooth segments of the mesh cycle): the minimum; a point whose
+#: steps would be longer than H_MAX in tau gets twice, four times, ... as many (``steps_for``).
 STEPS_PER_PERIOD = 256
+#: Largest RK4 step in tau. A mesh period is 2 pi/Omega in tau, so a fixed number of steps per period gives
+#: steps growing like 1/Omega (RK4 on eq. 17 is unstable beyond h ~ 2.4 and diverges at Omega = 0.005 with
+#: 256 steps). 0.5 is just above the step at the paper's smallest Omega (0.05: 0.491), so the paper's
+#: diagrams keep 256 steps per period and their bits (docs/engine.md, "Step bound").
+H_MAX = 0.5
+#: Most steps per mesh period ``steps_for`` gives (Omega above ~1.2e-5 at H_MAX = 0.5).
+MAX_STEPS_PER_PERIOD = 2**20
 #: Default mesh periods discarded (transient) and recorded.
 TRANSIENT = 500
 PERIODS = 200
+#: ``transient=AUTO``: each point stops its transient once its Poincare sequence has converged to a periodic
+#: orbit (``analysis.converged_period``), checked every AUTO_BLOCK mesh periods, at most TRANSIENT periods.
+AUTO = "auto"
+AUTO_BLOCK = 8
+#: Periods per kernel call of the adaptive transient (a multiple of AUTO_BLOCK; fewer calls, some periods
+#: past a point's stop computed and discarded; the results do not depend on it).
+AUTO_LAUNCH = 32
+#: A transient covering fewer than this many damping time constants 1/zeta (in tau) is warned about.
+TRANSIENT_DAMPING_TIMES = 5.0
 #: Largest Lyapunov exponent: default transient and averaging periods.
 LLE_TRANSIENT = 200
 LLE_PERIODS = 600
@@ -106,23 +126,6 @@ def _tables_cached(gear, stiffness, friction, damping, mu, steps_per_period):
     return grid, K, D, C, Sn
 
 
-@lru_cache(maxsize=64)
-def _step_lengths_cached(grid_bytes):
-    grid = np.frombuffer(grid_bytes)
-    du = grid[1:] - grid[:-1]
-    vals, idx = np.unique(du, return_inverse=True)
-    for a in (vals, idx):
-        a.setflags(write=False)
-    return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(vals)
-
-
-def step_lengths(grid):
-    """step_lengths(grid) -> (du_idx (S,), du_val (nd,)): the distinct step lengths grid[j+1] - grid[j] of a
-    phase grid and the index of each step's length (the sweep kernel computes h = du T once per chunk for
-    each distinct length)."""
-    return _step_lengths_cached(np.ascontiguousarray(grid, dtype=float).tobytes())
-
-
 def step_tables(params, steps_per_period: int = STEPS_PER_PERIOD):
     """step_tables(params, steps_per_period=256) -> (grid, K, D, C, Sn)
 
@@ -162,6 +165,83 @@ def _template(points):
     return points.base if isinstance(points, Points) else points[0]
 
 
+def _take(points, index):
+    return points.take(index) if isinstance(points, Points) else [points[i] for i in index]
+
+
+@lru_cache(maxsize=256)
+def _max_step(breakpoints, steps_per_period):
+    return float(np.max(np.diff(_k.phase_grid(np.asarray(breakpoints), steps_per_period))))
+
+
+def steps_for(breakpoints, T, steps_per_period: int = STEPS_PER_PERIOD):
+    """steps_for(breakpoints, T, steps_per_period=256) -> int array: the steps per mesh period of each
+    mesh period T (tau): steps_per_period times the smallest power of two 2^k for which the longest step of
+    the phase grid is at most H_MAX in tau (k = 0 at the paper's Omega >= 0.05)."""
+    T = np.atleast_1d(np.asarray(T, dtype=float))
+    bp = tuple(float(u) for u in breakpoints)
+    out = np.empty(T.size, dtype=np.int64)
+    for i, t in enumerate(T):
+        S = int(steps_per_period)
+        while _max_step(bp, S) * t > H_MAX:
+            if 2 * S > MAX_STEPS_PER_PERIOD:
+                raise ValueError(f"Omega={2 * np.pi / t!r} is out of range: it needs more than "
+                                 f"{MAX_STEPS_PER_PERIOD} steps per mesh period to keep the step below "
+                                 f"H_MAX={H_MAX} (allowed Omega > {2 * np.pi / (MAX_STEPS_PER_PERIOD * H_MAX):.2g})")
+            S *= 2
+        out[i] = S
+    return out
+
+
+def step_groups(points, steps_per_period: int = STEPS_PER_PERIOD):
+    """step_groups(points, steps_per_period=256) -> list of (points, index array, S): ``groups`` split
+    further by the steps per period S each point needs (``steps_for``); every group runs on one table."""
+    out = []
+    for pts, idx in groups(points):
+        T = point_arrays(pts)[0]
+        S = steps_for(_template(pts).gear.mesh_breakpoints, T, steps_per_period)
+        for s_ in np.unique(S):
+            sel = np.flatnonzero(S == s_)
+            out.append((pts if sel.size == idx.size else _take(pts, sel), idx[sel], int(s_)))
+    return out
+
+
+def transient_arg(transient, name="transient"):
+    """transient_arg(transient) -> "auto" or an int in [0, 1e7] (ValueError otherwise)."""
+    if isinstance(transient, str):
+        if transient == AUTO:
+            return AUTO
+        raise ValueError(f"{name}={transient!r} is not allowed, allowed: an integer >= 0 or {AUTO!r}")
+    return integer(name, transient, 0, 10**7)
+
+
+def check_transient(points, transient, stacklevel=3):
+    """check_transient(points, transient) -> None: a UserWarning when the transient (mesh periods; for
+    "auto" its maximum TRANSIENT) covers fewer than TRANSIENT_DAMPING_TIMES damping time constants 1/zeta
+    of some point (in tau: transient 2 pi/Omega): at large Omega the default 500 periods are a few tau
+    units only (Omega = 999: 3.1 tau, against 1/zeta = 14.3 at zeta = 0.07), and the result may still be
+    transient. No warning for transient = 0 (a continued run) or zeta = 0."""
+    n = TRANSIENT if transient == AUTO else int(transient)
+    if n <= 0 or len(points) == 0:
+        return
+    if isinstance(points, Points):
+        Om, zeta = points.field("Omega"), points.field("zeta")
+    else:
+        Om = np.array([p.Omega for p in points], dtype=float)
+        zeta = np.array([p.zeta for p in points], dtype=float)
+    tau = n * 2 * np.pi / Om
+    need = np.where(zeta > 0, TRANSIENT_DAMPING_TIMES / np.where(zeta > 0, zeta, 1.0), 0.0)
+    short = tau < need
+    if short.any():
+        i = int(np.argmax(np.where(short, need / tau, 0.0)))
+        warnings.warn(f"the transient of {n} mesh periods covers only {tau[i]:.3g} tau units at Omega="
+                      f"{Om[i]:.4g} (zeta={zeta[i]:.4g}: {TRANSIENT_DAMPING_TIMES:g} damping time constants 1/zeta "
+                      f"are {need[i]:.3g} tau){'' if short.sum() == 1 else f'; {int(short.sum())} points are affected'}: "
+                      f"the result may still be transient, use a transient of at least "
+                      f"{int(np.ceil(np.max(need[short] / (2 * np.pi / Om[short]))))} periods",
+                      UserWarning, stacklevel=stacklevel)
+
+
 def check_state(x0, v0):
     """check_state(x0, v0) -> (x0, v0) as floats inside the divergence limit (ValueError otherwise)."""
     lim = _k.DIVERGENCE_LIMIT
@@ -170,18 +250,102 @@ def check_state(x0, v0):
 
 
 # ----------------------------------------------------------------------------- the batch call
-def run_batch(points, x0, v0, *, transient: int, periods: int, steps_per_period: int = STEPS_PER_PERIOD,
-              samples_per_period: int = 4, series_periods: int = 0) -> dict:
+def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
+    """One ``kernels.run_points`` call for a group sharing its table of S steps per period."""
+    n = len(x0)
+    grid, K, D, C, Sn = step_tables(_template(pts), S)
+    sj, sth = _k.sample_positions(grid, Q)
+    T, z2, Fm, Ac, As, b = point_arrays(pts)
+    nsq = int(n_series) * Q
+    r = {"poincare_X": np.empty((n, n_rec)), "poincare_V": np.empty((n, n_rec)), "extremes": np.empty((n, 4)),
+         "status": np.empty(n, np.int64), "final": np.empty((n, 2)), "series_X": np.full((n, nsq), np.nan),
+         "series_V": np.full((n, nsq), np.nan), "strobe_X": np.empty((n, n_trans if strobe else 0)),
+         "strobe_V": np.empty((n, n_trans if strobe else 0)), "redo": np.empty((n, 3), np.int64)}
+    _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
+                  b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
+                  r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"], r["series_X"],
+                  r["series_V"], r["strobe_X"], r["strobe_V"], r["redo"], _k.chunk_size(n, _k.numba_threads()))
+    return r
+
+
+def _auto(pts, x0, v0, S, max_transient):
+    """The adaptive transient of one table group. The points still in their transient run together for
+    AUTO_LAUNCH periods per kernel call (its Poincare points recorded); after every AUTO_BLOCK periods
+    ``analysis.converged_period`` looks at each point's Poincare points so far, and a point stops at the
+    first such check it passes, with its state there (the Poincare point, bit for bit the state a run
+    stopped there would have). Returns the states at the end of each point's transient, the periods it
+    ran and the redo counts (of the periods run, including those past the stop within a call)."""
+    from .analysis import MAX_PERIOD, converged_period
+
+    n = len(x0)
+    x = np.array(x0, dtype=float)
+    v = np.array(v0, dtype=float)
+    used = np.full(n, int(max_transient), np.int64)
+    redo = np.zeros((n, 3), np.int64)
+    H = 3 * MAX_PERIOD  # enough Poincare points to see a period-64 orbit repeat 128 times
+    hX = np.empty((n, 0))  # the last (up to H) Poincare points of the active points, in their order
+    hV = np.empty((n, 0))
+    active = np.arange(n)
+    t = 0
+    while active.size and t < max_transient:
+        L = min(AUTO_LAUNCH, max_transient - t)
+        r = _kernel(pts if active.size == n else _take(pts, active), x[active], v[active], S, L, 0, strobe=True)
+        redo[active] += r["redo"]
+        h0 = hX.shape[1]
+        seqX = np.concatenate([hX, r["strobe_X"]], axis=1)  # Poincare points of periods t - h0 .. t + L - 1
+        seqV = np.concatenate([hV, r["strobe_V"]], axis=1)
+        stop = np.full(active.size, -1)  # the check (periods since t) at which the point stops
+        stop[r["status"] != 0] = L       # diverged within the call: done (its data are NaN)
+        for c in range(AUTO_BLOCK - t % AUTO_BLOCK, L + 1, AUTO_BLOCK):
+            if t + c >= max_transient:
+                break
+            pending = stop < 0
+            if not pending.any():
+                break
+            m = min(t + c, H)  # the last m Poincare points before period t + c (views: no copies)
+            conv = converged_period(seqX[:, h0 + c - m:h0 + c], seqV[:, h0 + c - m:h0 + c]) > 0
+            stop[pending & conv] = c
+        go_on = stop < 0
+        stopped = ~go_on & (stop < L)
+        i_stop = active[stopped]
+        c_stop = stop[stopped]
+        x[i_stop] = seqX[stopped, h0 + c_stop]  # the state at the start of period t + c: its Poincare point
+        v[i_stop] = seqV[stopped, h0 + c_stop]
+        used[i_stop] = t + c_stop
+        ran = ~stopped  # ran the whole call: still in its transient, diverged, or stopped at its end
+        x[active[ran]] = r["final"][ran, 0]
+        v[active[ran]] = r["final"][ran, 1]
+        used[active[ran & ~go_on]] = t + L
+        hX = seqX[go_on, -H:]
+        hV = seqV[go_on, -H:]
+        t += L
+        active = active[go_on]
+    return x, v, used, redo
+
+
+def run_batch(points, x0, v0, *, transient, periods: int, steps_per_period: int = STEPS_PER_PERIOD,
+              samples_per_period: int = 4, series_periods: int = 0, warn: bool = True) -> dict:
     """run_batch(points, x0, v0, *, transient, periods, steps_per_period=256, samples_per_period=4,
-    series_periods=0) -> dict of arrays
+    series_periods=0, warn=True) -> dict of arrays
 
     Integrate every point from its (x0[i], v0[i]) (arrays (P,)) for ``transient`` mesh periods, then
     ``periods`` recorded ones, with the sweep kernel (``kernels.run_points``), one parallel call per group
-    of shared coefficient tables. Returns ``poincare_X``, ``poincare_V`` (P, periods): X, X' at the start
-    of every recorded period; ``extremes`` (P, 4): x_min, x_max, Fk_min, Fk_max over the recorded periods;
-    ``status`` (P,) 0 ok, 1 diverged; ``final`` (P, 2); ``series_X``, ``series_V`` (P, series_periods *
-    samples_per_period): uniform samples over the last ``series_periods`` recorded periods. A diverged
-    point has NaN data."""
+    of shared coefficient tables and steps per period (``step_groups``: at least ``steps_per_period``,
+    more where the step would exceed H_MAX in tau). ``transient="auto"``: each point's transient stops
+    once its Poincare sequence has converged to a periodic orbit (``analysis.converged_period``, checked
+    every AUTO_BLOCK periods), at most TRANSIENT periods; a chaotic point runs them all.
+    Returns ``poincare_X``, ``poincare_V`` (P, periods): X, X' at the start of every recorded period;
+    ``extremes`` (P, 4): x_min, x_max, Fk_min, Fk_max over the recorded periods; ``status`` (P,) 0 ok,
+    1 diverged; ``final`` (P, 2); ``series_X``, ``series_V`` (P, series_periods * samples_per_period):
+    uniform samples over the last ``series_periods`` recorded periods; ``transient`` (P,) the transient
+    periods each point ran; ``steps_per_period`` (P,) the steps per period it used; ``redo`` (P, 3) steps
+    redone by the scalar path, of them steps with a located crossing, turning-point-only steps. A diverged
+    point has NaN data. ``warn``: ``check_transient`` (a UserWarning for a transient shorter than a few
+    damping time constants)."""
+    transient = transient_arg(transient)
+    periods = int(periods)
+    if warn:
+        check_transient(points, transient)
     P = len(points)
     x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
     v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
@@ -189,29 +353,39 @@ def run_batch(points, x0, v0, *, transient: int, periods: int, steps_per_period:
     nsq = int(series_periods) * Q
     out = {"poincare_X": np.full((P, periods), np.nan), "poincare_V": np.full((P, periods), np.nan),
            "extremes": np.full((P, 4), np.nan), "status": np.zeros(P, np.int64), "final": np.full((P, 2), np.nan),
-           "series_X": np.full((P, nsq), np.nan), "series_V": np.full((P, nsq), np.nan)}
-    for pts, idx in groups(points):
-        n = idx.size
-        grid, K, D, C, Sn = step_tables(_template(pts), steps_per_period)
-        sj, sth = _k.sample_positions(grid, Q)
-        T, z2, Fm, Ac, As, b = point_arrays(pts)
-        pX = np.empty((n, periods))
-        pV = np.empty((n, periods))
-        ext = np.empty((n, 4))
-        st = np.empty(n, np.int64)
-        fin = np.empty((n, 2))
-        sX = np.full((n, nsq), np.nan)
-        sV = np.full((n, nsq), np.nan)
-        du_idx, du_val = step_lengths(grid)
-        none = np.empty((n, 0))
-        redo = np.empty((n, 3), np.int64)
-        _k.run_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                      grid, K, D, C, Sn, du_idx, du_val, transient, periods, sj, sth, int(series_periods),
-                      pX, pV, ext, st, fin, sX, sV, none, none, redo, _k.chunk_size(n, _k.numba_threads()))
-        out.setdefault("redo", np.zeros((P, 3), np.int64))[idx] = redo
-        for key, a in (("poincare_X", pX), ("poincare_V", pV), ("extremes", ext), ("status", st),
-                       ("final", fin), ("series_X", sX), ("series_V", sV)):
-            out[key][idx] = a
+           "series_X": np.full((P, nsq), np.nan), "series_V": np.full((P, nsq), np.nan),
+           "transient": np.zeros(P, np.int64), "steps_per_period": np.zeros(P, np.int64),
+           "redo": np.zeros((P, 3), np.int64)}
+    for pts, idx, S in step_groups(points, steps_per_period):
+        xs, vs = x0[idx], v0[idx]
+        if transient == AUTO:
+            xs, vs, used, redo = _auto(pts, xs, vs, S, TRANSIENT)
+            r = _kernel(pts, xs, vs, S, 0, periods, Q, series_periods)
+            r["redo"] = r["redo"] + redo
+        else:
+            used = transient
+            r = _kernel(pts, xs, vs, S, transient, periods, Q, series_periods)
+        out["transient"][idx] = used
+        out["steps_per_period"][idx] = S
+        for key in ("poincare_X", "poincare_V", "extremes", "status", "final", "series_X", "series_V", "redo"):
+            out[key][idx] = r[key]
+    return out
+
+
+def auto_transient(points, x0, v0, *, max_transient: int = TRANSIENT,
+                   steps_per_period: int = STEPS_PER_PERIOD) -> np.ndarray:
+    """auto_transient(points, x0, v0, *, max_transient=500, steps_per_period=256) -> int array (P,)
+
+    The transient (mesh periods) ``transient="auto"`` gives each point from (x0[i], v0[i]): the first
+    multiple of AUTO_BLOCK at which its Poincare sequence has converged (``analysis.converged_period``),
+    at most ``max_transient``. A fixed-transient run with these periods reproduces the auto run bit for bit
+    (``cli.state`` uses it for ``--transient auto``)."""
+    P = len(points)
+    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
+    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    out = np.zeros(P, np.int64)
+    for pts, idx, S in step_groups(points, steps_per_period):
+        out[idx] = _auto(pts, x0[idx], v0[idx], S, int(max_transient))[2]
     return out
 
 
@@ -223,7 +397,7 @@ def _merge(parts, P, like):
     return out
 
 
-def run(points, x0=0.0, v0=0.0, *, transient: int = TRANSIENT, periods: int = PERIODS,
+def run(points, x0=0.0, v0=0.0, *, transient=TRANSIENT, periods: int = PERIODS,
         steps_per_period: int = STEPS_PER_PERIOD, start: str = "zero", samples_per_period: int = 4,
         series_periods: int = 0, progress=None) -> dict:
     """run(points, x0=0.0, v0=0.0, *, transient=500, periods=200, steps_per_period=256, start="zero",
@@ -232,14 +406,18 @@ def run(points, x0=0.0, v0=0.0, *, transient: int = TRANSIENT, periods: int = PE
     ``run_batch`` over all points with a start mode: "zero" (every point from (x0, v0), in parallel),
     "continue-forward" / "continue-backward" (each point from the previous point's final state, in order or
     in reverse: path following through coexisting attractors; after a diverged point the path restarts
-    from (x0, v0)). ``progress``: None (a tqdm bar when the run is estimated to take longer than
-    PROGRESS_AFTER_S), True or False. Adds ``elapsed_s`` (the integration's wall time) to the result."""
+    from (x0, v0)). ``transient``: mesh periods or "auto" (``run_batch``). ``progress``: None (a tqdm bar
+    when the run is estimated to take longer than PROGRESS_AFTER_S), True or False. Adds ``elapsed_s``
+    (the integration's wall time) to the result."""
     choice("start", start, START_MODES, "start mode")
+    transient = transient_arg(transient)
+    check_transient(points, transient)
     P = len(points)
-    est = P * (transient + periods) * steps_per_period * STEP_COST_S / max(1, _k.numba_threads())
+    n_tr = TRANSIENT if transient == AUTO else transient
+    est = P * (n_tr + periods) * steps_per_period * STEP_COST_S / max(1, _k.numba_threads())
     bar = _progress_bar(P, progress if progress is not None else est > PROGRESS_AFTER_S)
     kw = dict(transient=transient, periods=periods, steps_per_period=steps_per_period,
-              samples_per_period=samples_per_period, series_periods=series_periods)
+              samples_per_period=samples_per_period, series_periods=series_periods, warn=False)
     take = points.take if isinstance(points, Points) else (lambda sl: points[sl])
     t0 = time.perf_counter()
     parts = []
@@ -280,13 +458,14 @@ def lyapunov_many(points, x0, v0, *, transient: int = LLE_TRANSIENT, periods: in
     """lyapunov_many(points, x0, v0, *, transient=200, periods=600, steps_per_period=256) -> ndarray (P,)
 
     Largest Lyapunov exponents (per unit tau) of many points from (x0[i], v0[i]) (grouped by shared
-    coefficient tables, in parallel; ``kernels.lyapunov_points``). NaN where the trajectory diverges."""
+    coefficient tables and steps per period, ``step_groups``, in parallel; ``kernels.lyapunov_points``).
+    NaN where the trajectory diverges."""
     P = len(points)
     out = np.full(P, np.nan)
     x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
     v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
-    for pts, idx in groups(points):
-        grid, K, D, C, Sn = step_tables(_template(pts), steps_per_period)
+    for pts, idx, S in step_groups(points, steps_per_period):
+        grid, K, D, C, Sn = step_tables(_template(pts), S)
         T, z2, Fm, Ac, As, b = point_arrays(pts)
         lle = np.empty(idx.size)
         st = np.empty(idx.size, np.int64)
@@ -329,8 +508,8 @@ def monodromy(points, x0, v0, *, periods: int, steps_per_period: int = STEPS_PER
     final = np.full((P, 2), np.nan)
     M = np.full((P, 2, 2), np.nan)
     status = np.zeros(P, np.int64)
-    for pts, idx in groups(points):
-        grid, K, D, C, Sn = step_tables(_template(pts), steps_per_period)
+    for pts, idx, S in step_groups(points, steps_per_period):
+        grid, K, D, C, Sn = step_tables(_template(pts), S)
         T, z2, Fm, Ac, As, b = point_arrays(pts)
         fin = np.empty((idx.size, 2))
         mm = np.empty((idx.size, 2, 2))

@@ -77,6 +77,8 @@ def _dataset(res, dims, coords, shape, b, params, settings, Q, keep):
         data["X_series"] = (dims + ("t",), rs(res["series_X"], nsq))
         data["V_series"] = (dims + ("t",), rs(res["series_V"], nsq))
         coords = dict(coords, u=("t", np.arange(nsq) / Q))
+    if settings.get("transient") == _engine.AUTO:  # the transient periods each point ran
+        data["transient_periods"] = (dims, rs(res["transient"]))
     ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(periods)))
     attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
     attrs.update(settings)
@@ -103,7 +105,9 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     progress=None, client=None) -> xarray.Dataset
 
     Integrate eq. (17) at every value of parameter ``name`` (one of ``SWEEPABLE``) with the other fields of
-    ``params``: ``transient`` mesh periods discarded, ``periods`` recorded (one Poincare point each).
+    ``params``: ``transient`` mesh periods discarded, ``periods`` recorded (one Poincare point each);
+    ``transient="auto"``: each point's transient ends once its Poincare sequence has converged to a
+    periodic orbit, at most 500 periods (``engine.run_batch``; variable ``transient_periods``).
     ``start``: "zero" (every point from (x0, v0), parallel), "continue-forward" / "continue-backward"
     (each value from the previous value's final state). ``keep="series"`` also stores X, X' over the last
     ``series_periods`` periods at ``samples_per_period`` uniform samples per period (for spectra).
@@ -119,7 +123,7 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     values = _values(name, values)
     choice("start", start, START_MODES, "start mode")
     choice("keep", keep, KEEP_MODES, "keep mode")
-    transient = integer("transient", transient, 0, 10**7)
+    transient = _engine.transient_arg(transient)
     periods = integer("periods", periods, 1, 10**6)
     S = integer("steps_per_period", steps_per_period, 8, 65536)
     Q = integer("samples_per_period", samples_per_period, 4, 4096)
@@ -159,7 +163,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     v2 = _values(name2, values2)
     if name1 == name2:
         raise ValueError(f"name2={name2!r} must differ from name1")
-    transient = integer("transient", transient, 0, 10**7)
+    transient = _engine.transient_arg(transient)
     periods = integer("periods", periods, 1, 10**6)
     S = integer("steps_per_period", steps_per_period, 8, 65536)
     x0, v0 = _engine.check_state(x0, v0)

@@ -16,11 +16,17 @@ import numpy as np
 CHUNK = 128
 
 
+#: Chunks are a multiple of this many points (the sweep kernel's vector loop takes 16 points per iteration;
+#: it pads a chunk to a multiple of 16 with copies of its last point).
+CHUNK_LANES = 16
+
+
 def chunk_size(P, threads):
-    """Points per chunk: enough chunks for every thread, at most CHUNK, a multiple of 8."""
+    """Points per chunk: enough chunks for every thread (two each), at most CHUNK, a multiple of
+    CHUNK_LANES."""
     c = -(-P // max(1, 2 * threads))
-    c = -(-c // 8) * 8
-    return int(min(CHUNK, max(8, c)))
+    c = -(-c // CHUNK_LANES) * CHUNK_LANES
+    return int(min(CHUNK, max(CHUNK_LANES, c)))
 
 
 #: Offset [mesh periods] used to take a coefficient just after / before a breakpoint.

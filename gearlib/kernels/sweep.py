@@ -2,28 +2,33 @@
 
 All points advance together, the inner loop over points (vectorised by LLVM: 8 points per AVX-512
 instruction), in parallel over chunks of points. Per step every point takes the plain RK4 step and the
-exact crossing test ``steps._crosses`` (does the step's cubic Hermite reach |X| = b?); only the points
-whose step really crosses are redone by the scalar path (``steps.step_point``: locate the crossing and
-split the step). Every point is computed by the same arithmetic whatever the chunking, vector width or
-thread count, so results are bit-identical.
+branch-free crossing test ``steps._crosses`` (can the step's cubic Hermite reach |X| = b?); only those
+steps are redone by the scalar path (``steps.step_point``: locate the crossing and split the step).
+Every point is computed by the same arithmetic whatever the chunking, vector width or thread count, so
+results are bit-identical.
 
-The vector pass is kept lean (docs/engine.md): per-point factors of the step (h, h/2, h/6 for each
-distinct step length of the grid, -b, 2b) are computed once per chunk; 2 zeta D is one scalar per step
-when the chunk shares zeta; the sin(phi) term of the forcing is left out when every point has phi = 0
-(As = 0: the same bits, fma(-0, S, Fm) = Fm); the step start of every point is stored unconditionally (a store
-port is free; a masked store costs vector instructions).
+The vector pass is kept lean (docs/engine.md): -b, 2b and the test's margin are per-point arrays made once
+per chunk; 2 zeta D is one scalar per step when the chunk shares zeta; the sin(phi) term of the forcing is
+left out when every point has phi = 0 (As = 0: the same bits, fma(-0, S, Fm) = Fm); the step start of
+every point is stored unconditionally (a store port is free, a masked store costs vector instructions).
 
-In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside every step
-that turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it
-was given): such steps without a crossing go to a light scalar path that only evaluates the turning point.
+In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside a step that
+turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it was
+given before the exact test): steps whose X' changes sign are marked, and the scalar path evaluates that
+bound and, for those that pass it without a crossing, the turning point only.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
 
+from .grid import CHUNK_LANES
 from .steps import (CROSSING_MARGIN, DIVERGENCE_LIMIT, _crosses, _f, _first_crossing, _fma, _herm, _may_cross,
                     _rk4_core, _turns_near_kink, step_point)
+
+
+#: Lanes per chunk are padded to a multiple of this (LLVM's vector loop takes 2 x 8 points per iteration).
+LANES = CHUNK_LANES
 
 
 @njit(cache=True, inline="always")
@@ -54,20 +59,24 @@ def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1
 
 
 @njit(cache=True, inline="always")
-def _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, zu, phi0):
+def _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, zu, phi0):
     """Transient periods, one point: the RK4 step and the crossing test; True if the step may cross.
-    Per-point arrays: h, h/2, h/6 of this step, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As;
-    tb = the step's scalars (2 zeta D if shared, K, D, cos and sin at the step's start, midpoint, end)."""
-    c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    Per-point arrays: T, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As; tb = the step's scalars
+    (its length du in mesh periods and du/2, 2 zeta D if shared, K, D, cos and sin at the step's start,
+    midpoint and end). h = du T, h/2 = (du/2) T and h/6 have the bits of ``steps._rk4_stages``' h,
+    0.5 h and h (1/6) (scaling by 1/2 is exact)."""
+    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     xx = x[p]
     vv = v[p]
     xs[p] = xx
     vs[p] = vv
-    hh = hhr[p]
-    hs = hsr[p]
+    T = Tl[p]
+    h = du * T
+    hh = hdu * T
+    hs = h * (1.0 / 6.0)
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
                                      C0, Cm, C1, S0, Sm, S1)
-    xn, vn, k1, f0 = _rk4_core(xx, vv, hr[p], hh, hs, bl[p], nbl[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bl[p], nbl[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
     x[p] = xn
     v[p] = vn
     cc = _crosses(xx, xn, vv, vn, hs + hs, b2l[p], m2l[p])
@@ -76,20 +85,21 @@ def _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, 
 
 
 @njit(cache=True, inline="always")
-def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, zu, phi0):
-    """Recorded periods, one point: ``_lane_plain`` (h/2, -b, 2b and h/3 derived here: LLVM does not
-    vectorise the loop with all those arrays and these four more) plus the node extremes of X and of the
+def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, zu, phi0):
+    """Recorded periods, one point: ``_lane_plain`` (-b and 2b derived here: LLVM does not vectorise
+    the loop with all those arrays and these four more) plus the node extremes of X and of the
     load Fk = K f(X) just after the step's start and just before its end; cand bit 1 marks a step whose X'
     changes sign (the scalar path checks its turning point against the kink, ``steps._turns_near_kink``,
     and puts it into the extremes). True if either bit is set."""
-    c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     xx = x[p]
     vv = v[p]
     xs[p] = xx
     vs[p] = vv
-    h = hr[p]
-    hh = 0.5 * h  # the bits of hhr[p]
-    hs = hsr[p]
+    T = Tl[p]
+    h = du * T
+    hh = hdu * T
+    hs = h * (1.0 / 6.0)
     bb = bl[p]
     nb = -bb
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
@@ -109,64 +119,63 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, z
     return cc | turn
 
 @njit(cache=True, inline="always")
-def _plain_zu_phi0(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _plain_zu_phi0(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, True)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, True)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _plain_zu(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _plain_zu(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, False)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, False)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _plain_gen(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _plain_gen(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, False, False)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, False, False)
     return anyc
 
 
 
 @njit(cache=True, inline="always")
-def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, True, True)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, True)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, True, False)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, False)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl, tb, False, False)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, False, False)
     return anyc
 
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, n_trans, n_rec,
+def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                sj, sth, n_series, out_pX, out_pV, out_ext, out_status, out_final, out_sX, out_sV,
                out_tX, out_tV, out_redo, chunk):
     """Integrate P points for n_trans + n_rec mesh periods on the phase grid.
 
     Per point p: T = 2 pi/Omega (mesh period in tau), z2 = 2 zeta, Fm, Ac = Fa Omega^2 cos(phi),
-    As = Fa Omega^2 sin(phi), b. Tables K, D, C, Sn (S, 3) as from ``coefficient_tables``; du_idx (S,)
-    the index of each step's length grid[j+1] - grid[j] in du_val (its distinct values).
+    As = Fa Omega^2 sin(phi), b. Tables K, D, C, Sn (S, 3) as from ``coefficient_tables``.
     Outputs: Poincare X, V at the start of each recorded period (P, n_rec); out_ext (P, 4) = x_min, x_max,
     Fk_min, Fk_max over the recorded periods (nodes, located crossings and interpolated turning points);
     out_status (P,) 0 ok / 1 diverged; out_final (P, 2); series X, V (P, n_series*Q) at the sample
@@ -177,63 +186,61 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, 
     P = X0.size
     S = grid.size - 1
     Q = sj.size
-    nd = du_val.size
     strobe = out_tX.shape[1] > 0
     nchunks = (P + chunk - 1) // chunk
     for c in prange(nchunks):
         lo = c * chunk
         hi = min(P, lo + chunk)
         n = hi - lo
-        x = X0[lo:hi].copy()
-        v = V0[lo:hi].copy()
-        xs = np.empty(n)  # the start of the current step (the scalar path redoes a step from it)
-        vs = np.empty(n)
-        Tl = T[lo:hi].copy()
-        zl = z2[lo:hi].copy()
-        fl = Fm[lo:hi].copy()
-        acl = Ac[lo:hi].copy()
-        asl = As[lo:hi].copy()
-        bl = b[lo:hi].copy()
-        nbl = np.empty(n)
-        b2l = np.empty(n)
-        m2l = np.empty(n)
+        # lanes padded to a multiple of LANES with copies of the last point (their results are discarded):
+        # the vectorised loops run whole, a remainder would run in scalar code at a quarter of the speed
+        m = -(-n // LANES) * LANES
+        x = np.empty(m)
+        v = np.empty(m)
+        Tl = np.empty(m)
+        zl = np.empty(m)
+        fl = np.empty(m)
+        acl = np.empty(m)
+        asl = np.empty(m)
+        bl = np.empty(m)
+        for p in range(m):
+            i = lo + min(p, n - 1)
+            x[p] = X0[i]
+            v[p] = V0[i]
+            Tl[p] = T[i]
+            zl[p] = z2[i]
+            fl[p] = Fm[i]
+            acl[p] = Ac[i]
+            asl[p] = As[i]
+            bl[p] = b[i]
+        xs = np.empty(m)  # the start of the current step (the scalar path redoes a step from it)
+        vs = np.empty(m)
+        nbl = np.empty(m)
+        b2l = np.empty(m)
+        m2l = np.empty(m)
         zu = True
         phi0 = True
-        for p in range(n):
+        for p in range(m):
             nbl[p] = -bl[p]
             b2l[p] = 2.0 * bl[p]
             m2l[p] = 2.0 * CROSSING_MARGIN * (1.0 + bl[p])
             zu = zu and zl[p] == zl[0]
             phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
-        # h, h/2, h/6 of every point for every distinct step length (the bits of du * T, 0.5 h, h / 6)
-        hT = np.empty((nd, n))
-        hhT = np.empty((nd, n))
-        hsT = np.empty((nd, n))
-        for k in range(nd):
-            for p in range(n):
-                h = du_val[k] * Tl[p]
-                hT[k, p] = h
-                hhT[k, p] = 0.5 * h
-                hsT[k, p] = h * (1.0 / 6.0)
-        hr = np.empty(n)
-        hhr = np.empty(n)
-        hsr = np.empty(n)
-        kd_cur = -1
-        nw = (n + 7) // 8
-        cand = np.zeros(8 * nw, np.uint8)  # bit 0 crossing, bit 1 turning point near the kink; via cw 8 at a time
+        nw = m // 8
+        cand = np.zeros(m, np.uint8)  # bit 0 crossing, bit 1 X' changes sign; scanned 8 at a time via cw
         cw = cand.view(np.uint64)
-        dead = np.zeros(n, np.bool_)
-        xmin = np.empty(n)
-        xmax = np.empty(n)
-        fmin = np.empty(n)
-        fmax = np.empty(n)
+        dead = np.zeros(m, np.bool_)
+        xmin = np.empty(m)
+        xmax = np.empty(m)
+        fmin = np.empty(m)
+        fmax = np.empty(m)
         redo = np.zeros((n, 3), np.int64)
         ext = np.empty(3)
         for per in range(n_trans + n_rec):
             rec = per >= n_trans
             k_rec = per - n_trans
             if per == n_trans or per == 0:  # extremes count from the start of the recording
-                for p in range(n):
+                for p in range(m):
                     xmin[p] = np.inf
                     xmax[p] = -np.inf
                     fmin[p] = np.inf
@@ -252,13 +259,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, 
             for j in range(S):
                 du = grid[j + 1] - grid[j]
                 u0 = grid[j]
-                kd = du_idx[j]
-                if kd != kd_cur:  # this step's h, h/2, h/6 into the arrays the vector pass reads
-                    kd_cur = kd
-                    for p in range(n):
-                        hr[p] = hT[kd, p]
-                        hhr[p] = hhT[kd, p]
-                        hsr[p] = hsT[kd, p]
                 K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
                 D0 = D[j, 0]; Dm = D[j, 1]; D1 = D[j, 2]
                 C0 = C[j, 0]; Cm = C[j, 1]; C1 = C[j, 2]
@@ -267,23 +267,23 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, 
                 c0s = z0 * D0
                 cms = z0 * Dm
                 c1s = z0 * D1
-                tb = (c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
+                tb = (du, 0.5 * du, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                 if rec:
                     if zu and phi0:
-                        anyc = _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl,
+                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl,
                                             asl, tb)
                     elif zu:
-                        anyc = _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl,
+                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
                                        tb)
                     else:
-                        anyc = _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, hr, hsr, bl, m2l, zl, fl, acl, asl,
+                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
                                         tb)
                 elif zu and phi0:
-                    anyc = _plain_zu_phi0(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 elif zu:
-                    anyc = _plain_zu(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_zu(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 else:
-                    anyc = _plain_gen(n, x, v, xs, vs, cand, hr, hhr, hsr, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_gen(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 if anyc:  # scalar path: locate crossings and split those steps
                     for w in range(nw):
                         if cw[w] == 0:
@@ -292,7 +292,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, 
                             flag = cand[p]
                             if flag == 0 or dead[p]:
                                 continue
-                            h = hr[p]
+                            h = du * Tl[p]
                             bb = bl[p]
                             if flag == 2:
                                 # X' changes sign, no crossing: if the turning point is near the kink by the
@@ -351,7 +351,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, du_idx, du_val, 
                             out_sX[P_, s_base + q] = _herm(xs[p], x[p], h * vs[p], h * v[p], th) if not dead[p] else np.nan
                             out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * k1, h * a1, th) if not dead[p] else np.nan
                         q += 1
-            for p in range(n):  # divergence check once per mesh period
+            for p in range(m):  # divergence check once per mesh period
                 xx = x[p]
                 vv = v[p]
                 if not dead[p] and not (abs(xx) < DIVERGENCE_LIMIT and abs(vv) < DIVERGENCE_LIMIT):
