@@ -232,7 +232,8 @@ def test_wrong_statement_is_a_mismatch_with_a_cause(table):
     assert [r["match"] for r in rows] == [False, False]
     assert rows[0]["computed"] == "P1"
     assert rows[0]["cause"].startswith("unexplained: the statement holds under none of: 8 other initial states; "
-                                       "scalings of the values by +-8%; 4 x the transient; the readings ")
+                                       "scalings of the values by +-8%; 4 x the transient; ")
+    assert "; the likely numerics; the readings " in rows[0]["cause"]       # gearlib.baselines is there
     assert rows[1]["cause"].startswith("unexplained: ") and rows[0]["evidence"] is None
     assert sc.summary(rows) == "scorecard: 0/2 statements matched (0.0%)"
     assert sc.evaluate(resolution=TINY, statements=[wrong], diagnose=False)[0]["cause"] == ""

@@ -1,21 +1,177 @@
 """The sweep kernel: many points integrated together on the phase grid (``run_points``).
 
-All points advance together, the inner loop over points (vectorised by LLVM), in parallel over chunks of
-points. A point whose step may cross a kink (ends in different regions, or X' changes sign near +-b) is
-redone by the scalar path (``steps.step_point``, inlined). Every point is computed by the same arithmetic
-whatever the chunking, vector width or thread count, so results are bit-identical.
+All points advance together, the inner loop over points (vectorised by LLVM: 8 points per AVX-512
+instruction), in parallel over chunks of points. Per step every point takes the plain RK4 step and the
+branch-free crossing test ``steps._crosses`` (can the step's cubic Hermite reach |X| = b?); only those
+steps are redone by the scalar path (``steps.step_point``: locate the crossing and split the step).
+Every point is computed by the same arithmetic whatever the chunking, vector width or thread count, so
+results are bit-identical.
+
+The vector pass is kept lean (docs/engine.md): -b, 2b and the test's margin are per-point arrays made once
+per chunk; 2 zeta D is one scalar per step when the chunk shares zeta; the sin(phi) term of the forcing is
+left out when every point has phi = 0 (As = 0: the same bits, fma(-0, S, Fm) = Fm); the step start of
+every point is stored unconditionally (a store port is free, a masked store costs vector instructions).
+
+In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside a step that
+turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it was
+given before the exact test): steps whose X' changes sign are marked, and the scalar path evaluates that
+bound and, for those that pass it without a crossing, the turning point only.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
 
-from .steps import DIVERGENCE_LIMIT, _f, _herm, _may_cross, _rk4_plain, step_point
+from .grid import CHUNK_LANES
+from .steps import (CROSSING_MARGIN, DIVERGENCE_LIMIT, _crosses, _f, _first_crossing, _fma, _herm, _may_cross,
+                    _rk4_core, _turns_near_kink, step_point)
 
 
-@njit(cache=True, parallel=True)
+#: Lanes per chunk are padded to a multiple of this (LLVM's vector loop takes 2 x 8 points per iteration).
+LANES = CHUNK_LANES
+
+
+@njit(cache=True, inline="always")
+def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """2 zeta D and the forcing at the step's start, midpoint and end for point p (same bits as
+    ``steps._rk4_stages``)."""
+    if zu:
+        c0 = c0s
+        cm = cms
+        c1 = c1s
+    else:
+        zz = zl[p]
+        c0 = zz * D0
+        cm = zz * Dm
+        c1 = zz * D1
+    fm = fl[p]
+    ac = acl[p]
+    if phi0:
+        g0 = _fma(ac, C0, fm)
+        gm = _fma(ac, Cm, fm)
+        g1 = _fma(ac, C1, fm)
+    else:
+        nas = -asl[p]
+        g0 = _fma(ac, C0, _fma(nas, S0, fm))
+        gm = _fma(ac, Cm, _fma(nas, Sm, fm))
+        g1 = _fma(ac, C1, _fma(nas, S1, fm))
+    return c0, cm, c1, g0, gm, g1
+
+
+@njit(cache=True, inline="always")
+def _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, zu, phi0):
+    """Transient periods, one point: the RK4 step and the crossing test; True if the step may cross.
+    Per-point arrays: T, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As; tb = the step's scalars
+    (its length du in mesh periods and du/2, 2 zeta D if shared, K, D, cos and sin at the step's start,
+    midpoint and end). h = du T, h/2 = (du/2) T and h/6 have the bits of ``steps._rk4_stages``' h,
+    0.5 h and h (1/6) (scaling by 1/2 is exact)."""
+    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    xx = x[p]
+    vv = v[p]
+    xs[p] = xx
+    vs[p] = vv
+    T = Tl[p]
+    h = du * T
+    hh = hdu * T
+    hs = h * (1.0 / 6.0)
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
+                                     C0, Cm, C1, S0, Sm, S1)
+    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bl[p], nbl[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    x[p] = xn
+    v[p] = vn
+    cc = _crosses(xx, xn, vv, vn, hs + hs, b2l[p], m2l[p])
+    cand[p] = cc
+    return cc
+
+
+@njit(cache=True, inline="always")
+def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, zu, phi0):
+    """Recorded periods, one point: ``_lane_plain`` (-b and 2b derived here: LLVM does not vectorise
+    the loop with all those arrays and these four more) plus the node extremes of X and of the
+    load Fk = K f(X) just after the step's start and just before its end; cand bit 1 marks a step whose X'
+    changes sign (the scalar path checks its turning point against the kink, ``steps._turns_near_kink``,
+    and puts it into the extremes). True if either bit is set."""
+    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    xx = x[p]
+    vv = v[p]
+    xs[p] = xx
+    vs[p] = vv
+    T = Tl[p]
+    h = du * T
+    hh = hdu * T
+    hs = h * (1.0 / 6.0)
+    bb = bl[p]
+    nb = -bb
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
+                                     C0, Cm, C1, S0, Sm, S1)
+    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    x[p] = xn
+    v[p] = vn
+    fk = K1 * (xn - max(nb, min(xn, bb)))   # load just before the end of the step
+    fk0 = K0 * f0                           # and just after its start (after a stiffness jump)
+    xmin[p] = min(xmin[p], xn)
+    xmax[p] = max(xmax[p], xn)
+    fmin[p] = min(fmin[p], min(fk, fk0))
+    fmax[p] = max(fmax[p], max(fk, fk0))
+    cc = _crosses(xx, xn, vv, vn, hs + hs, bb + bb, m2l[p])
+    turn = vv * vn <= 0.0
+    cand[p] = np.uint8(cc) | (np.uint8(turn) << np.uint8(1))
+    return cc | turn
+
+@njit(cache=True, inline="always")
+def _plain_zu_phi0(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, True)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _plain_zu(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, False)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _plain_gen(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, False, False)
+    return anyc
+
+
+
+@njit(cache=True, inline="always")
+def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, True)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, False)
+    return anyc
+
+
+@njit(cache=True, inline="always")
+def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+    anyc = False
+    for p in range(n):
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, False, False)
+    return anyc
+
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
 def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
-               sj, sth, n_series, out_pX, out_pV, out_ext, out_status, out_final, out_sX, out_sV, chunk):
+               sj, sth, n_series, out_pX, out_pV, out_ext, out_status, out_final, out_sX, out_sV,
+               out_tX, out_tV, out_redo, chunk):
     """Integrate P points for n_trans + n_rec mesh periods on the phase grid.
 
     Per point p: T = 2 pi/Omega (mesh period in tau), z2 = 2 zeta, Fm, Ac = Fa Omega^2 cos(phi),
@@ -23,41 +179,68 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
     Outputs: Poincare X, V at the start of each recorded period (P, n_rec); out_ext (P, 4) = x_min, x_max,
     Fk_min, Fk_max over the recorded periods (nodes, located crossings and interpolated turning points);
     out_status (P,) 0 ok / 1 diverged; out_final (P, 2); series X, V (P, n_series*Q) at the sample
-    positions (sj, sth) over the last n_series periods.
+    positions (sj, sth) over the last n_series periods; out_tX, out_tV (P, n_trans) the Poincare points of
+    the transient periods (or (P, 0): not recorded); out_redo (P, 3): steps redone by the scalar path, of
+    them steps with a located crossing, and turning-point-only steps of the recorded periods.
     """
     P = X0.size
     S = grid.size - 1
     Q = sj.size
+    strobe = out_tX.shape[1] > 0
     nchunks = (P + chunk - 1) // chunk
     for c in prange(nchunks):
         lo = c * chunk
         hi = min(P, lo + chunk)
         n = hi - lo
-        x = X0[lo:hi].copy()
-        v = V0[lo:hi].copy()
-        Tl = T[lo:hi].copy()
-        zl = z2[lo:hi].copy()
-        fl = Fm[lo:hi].copy()
-        acl = Ac[lo:hi].copy()
-        asl = As[lo:hi].copy()
-        bl = b[lo:hi].copy()
-        xs = np.empty(n)
-        vs = np.empty(n)
-        a0 = np.empty(n)
-        nw = (n + 7) // 8
-        cand = np.zeros(8 * nw, np.uint8)  # candidate flags, scanned 8 at a time through cw
+        # lanes padded to a multiple of LANES with copies of the last point (their results are discarded):
+        # the vectorised loops run whole, a remainder would run in scalar code at a quarter of the speed
+        m = -(-n // LANES) * LANES
+        x = np.empty(m)
+        v = np.empty(m)
+        Tl = np.empty(m)
+        zl = np.empty(m)
+        fl = np.empty(m)
+        acl = np.empty(m)
+        asl = np.empty(m)
+        bl = np.empty(m)
+        for p in range(m):
+            i = lo + min(p, n - 1)
+            x[p] = X0[i]
+            v[p] = V0[i]
+            Tl[p] = T[i]
+            zl[p] = z2[i]
+            fl[p] = Fm[i]
+            acl[p] = Ac[i]
+            asl[p] = As[i]
+            bl[p] = b[i]
+        xs = np.empty(m)  # the start of the current step (the scalar path redoes a step from it)
+        vs = np.empty(m)
+        nbl = np.empty(m)
+        b2l = np.empty(m)
+        m2l = np.empty(m)
+        zu = True
+        phi0 = True
+        for p in range(m):
+            nbl[p] = -bl[p]
+            b2l[p] = 2.0 * bl[p]
+            m2l[p] = 2.0 * CROSSING_MARGIN * (1.0 + bl[p])
+            zu = zu and zl[p] == zl[0]
+            phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
+        nw = m // 8
+        cand = np.zeros(m, np.uint8)  # bit 0 crossing, bit 1 X' changes sign; scanned 8 at a time via cw
         cw = cand.view(np.uint64)
-        dead = np.zeros(n, np.bool_)
-        xmin = np.empty(n)
-        xmax = np.empty(n)
-        fmin = np.empty(n)
-        fmax = np.empty(n)
+        dead = np.zeros(m, np.bool_)
+        xmin = np.empty(m)
+        xmax = np.empty(m)
+        fmin = np.empty(m)
+        fmax = np.empty(m)
+        redo = np.zeros((n, 3), np.int64)
         ext = np.empty(3)
         for per in range(n_trans + n_rec):
             rec = per >= n_trans
             k_rec = per - n_trans
             if per == n_trans or per == 0:  # extremes count from the start of the recording
-                for p in range(n):
+                for p in range(m):
                     xmin[p] = np.inf
                     xmax[p] = -np.inf
                     fmin[p] = np.inf
@@ -66,6 +249,10 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 for p in range(n):
                     out_pX[lo + p, k_rec] = x[p] if not dead[p] else np.nan
                     out_pV[lo + p, k_rec] = v[p] if not dead[p] else np.nan
+            elif strobe:
+                for p in range(n):
+                    out_tX[lo + p, per] = x[p] if not dead[p] else np.nan
+                    out_tV[lo + p, per] = v[p] if not dead[p] else np.nan
             s_on = rec and (per >= n_trans + n_rec - n_series)
             s_base = (per - (n_trans + n_rec - n_series)) * Q
             q = 0
@@ -76,80 +263,95 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 D0 = D[j, 0]; Dm = D[j, 1]; D1 = D[j, 2]
                 C0 = C[j, 0]; Cm = C[j, 1]; C1 = C[j, 2]
                 S0 = Sn[j, 0]; Sm = Sn[j, 1]; S1 = Sn[j, 2]
-                anyc = False
+                z0 = zl[0]
+                c0s = z0 * D0
+                cms = z0 * Dm
+                c1s = z0 * D1
+                tb = (du, 0.5 * du, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                 if rec:
-                    for p in range(n):  # vectorised pass: plain RK4 for every point, node extremes
-                        xx = x[p]
-                        vv = v[p]
-                        h = du * Tl[p]
-                        bb = bl[p]
-                        xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
-                                                K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        x[p] = xn
-                        v[p] = vn
-                        fk = K1 * _f(xn, bb)    # load just before the end of the step
-                        fk0 = K0 * _f(xx, bb)   # and just after its start (after a stiffness jump)
-                        xmin[p] = min(xmin[p], xn)
-                        xmax[p] = max(xmax[p], xn)
-                        fmin[p] = min(fmin[p], min(fk, fk0))
-                        fmax[p] = max(fmax[p], max(fk, fk0))
-                        cc = _may_cross(xx, xn, vv, vn, h, bb)
-                        if s_on or cc:  # the step start: for the samples (all) or the redo (candidates)
-                            xs[p] = xx
-                            vs[p] = vv
-                        if s_on:
-                            a0[p] = k1
-                        cand[p] = cc
-                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
+                    if zu and phi0:
+                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl,
+                                            asl, tb)
+                    elif zu:
+                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
+                                       tb)
+                    else:
+                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
+                                        tb)
+                elif zu and phi0:
+                    anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                elif zu:
+                    anyc = _plain_zu(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 else:
-                    for p in range(n):  # vectorised pass: plain RK4 for every point (no samples: no a0)
-                        xx = x[p]
-                        vv = v[p]
-                        h = du * Tl[p]
-                        bb = bl[p]
-                        xn, vn, k1 = _rk4_plain(xx, vv, h, bb, zl[p], fl[p], acl[p], asl[p],
-                                                K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                        x[p] = xn
-                        v[p] = vn
-                        cc = _may_cross(xx, xn, vv, vn, h, bb)
-                        if cc:  # only a candidate's step is redone from its start (a masked store)
-                            xs[p] = xx
-                            vs[p] = vv
-                        cand[p] = cc
-                        anyc |= cc  # an OR reduction: cheaper than counting in the vector loop
+                    anyc = _plain_gen(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
                 if anyc:  # scalar path: locate crossings and split those steps
                     for w in range(nw):
                         if cw[w] == 0:
                             continue
                         for p in range(8 * w, min(8 * w + 8, n)):
-                            if cand[p] == 0 or dead[p]:
+                            flag = cand[p]
+                            if flag == 0 or dead[p]:
                                 continue
+                            h = du * Tl[p]
+                            bb = bl[p]
+                            if flag == 2:
+                                # X' changes sign, no crossing: if the turning point is near the kink by the
+                                # bound of steps._turns_near_kink, the scalar location would return the vector
+                                # result and put the cubic's turning point into the extremes
+                                xx = xs[p]
+                                vv = vs[p]
+                                if not _turns_near_kink(x[p], vv, v[p], h, bb):
+                                    continue
+                                s, e1, e2 = _first_crossing(xx, x[p], h * vv, h * v[p], bb, 1e-9)
+                                if s < 0.0 or s >= 1.0 - 1e-12:
+                                    redo[p, 2] += 1
+                                    if e1 >= 0.0:
+                                        y = _herm(xx, x[p], h * vv, h * v[p], e1)
+                                        xmin[p] = min(xmin[p], y)
+                                        xmax[p] = max(xmax[p], y)
+                                    if e2 >= 0.0:
+                                        y = _herm(xx, x[p], h * vv, h * v[p], e2)
+                                        xmin[p] = min(xmin[p], y)
+                                        xmax[p] = max(xmax[p], y)
+                                    continue
+                                # (a crossing the vector test did not flag: never expected; split it anyway)
+                            # the old vector test's verdict (steps._may_cross): a step it did not flag kept the
+                            # vector result and no turning point in the extremes; keep that where nothing crosses
+                            flagged_before = _may_cross(xs[p], x[p], vs[p], v[p], h, bb)
                             ext[0] = np.inf
                             ext[1] = -np.inf
-                            xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, du * Tl[p], j, u0, du,
-                                                          K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bl[p], False, ext,
+                            xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, h, j, u0, du,
+                                                          K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bb, False, ext,
                                                           x[p], v[p], True)
                             x[p] = xn
                             v[p] = vn
-                            fk = K1 * _f(xn, bl[p])
-                            xmin[p] = min(min(xmin[p], ext[0]), xn)
-                            xmax[p] = max(max(xmax[p], ext[1]), xn)
-                            fmin[p] = min(fmin[p], fk)
-                            fmax[p] = max(fmax[p], fk)
-                            if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
-                                fmin[p] = min(fmin[p], 0.0)
-                                fmax[p] = max(fmax[p], 0.0)
+                            redo[p, 0] += 1
+                            if ext[2] > 0.0:
+                                redo[p, 1] += 1
+                            if rec and (ext[2] > 0.0 or flagged_before):
+                                fk = K1 * _f(xn, bb)
+                                xmin[p] = min(min(xmin[p], ext[0]), xn)
+                                xmax[p] = max(max(xmax[p], ext[1]), xn)
+                                fmin[p] = min(fmin[p], fk)
+                                fmax[p] = max(fmax[p], fk)
+                                if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
+                                    fmin[p] = min(fmin[p], 0.0)
+                                    fmax[p] = max(fmax[p], 0.0)
                 if s_on:
                     while q < Q and sj[q] == j:
                         th = sth[q]
                         for p in range(n):
                             P_ = lo + p
                             h = du * Tl[p]
+                            # the first stage's acceleration of the step, as in the vector pass
+                            _c0, _cm, _c1, g0, _gm, _g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s,
+                                                                 D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
+                            k1 = _fma(-K0, xs[p] - max(nbl[p], min(xs[p], bl[p])), _fma(-_c0, vs[p], g0))
                             a1 = fl[p] + acl[p] * C1 - asl[p] * S1 - zl[p] * D1 * v[p] - K1 * _f(x[p], bl[p])
                             out_sX[P_, s_base + q] = _herm(xs[p], x[p], h * vs[p], h * v[p], th) if not dead[p] else np.nan
-                            out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * a0[p], h * a1, th) if not dead[p] else np.nan
+                            out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * k1, h * a1, th) if not dead[p] else np.nan
                         q += 1
-            for p in range(n):  # divergence check once per mesh period
+            for p in range(m):  # divergence check once per mesh period
                 xx = x[p]
                 vv = v[p]
                 if not dead[p] and not (abs(xx) < DIVERGENCE_LIMIT and abs(vv) < DIVERGENCE_LIMIT):
@@ -165,3 +367,5 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             out_ext[lo + p, 1] = xmax[p] if not dead[p] else np.nan
             out_ext[lo + p, 2] = fmin[p] if not dead[p] else np.nan
             out_ext[lo + p, 3] = fmax[p] if not dead[p] else np.nan
+            for k in range(3):
+                out_redo[lo + p, k] = redo[p, k]

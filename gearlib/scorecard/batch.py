@@ -243,7 +243,8 @@ class Batch:
             for j in range(B):
                 blocks[j] = lyapunov_many(sub, x, v, transient=LLE_ALIGN, periods=per, steps_per_period=S)
                 if j < B - 1:
-                    r = run_batch(sub, x, v, transient=LLE_ALIGN + per - 1, periods=1, steps_per_period=S)
+                    r = run_batch(sub, x, v, transient=LLE_ALIGN + per - 1, periods=1, steps_per_period=S,
+                                  warn=False)   # an advance of the state, not a transient
                     x, v = r["final"][:, 0].copy(), r["final"][:, 1].copy()
             ok = np.all(np.isfinite(blocks), axis=0)
             lle[idx[sel]] = np.where(ok, blocks.mean(axis=0), np.nan)
@@ -299,7 +300,7 @@ class Batch:
         period = [detect_period(pts_of[i], max_period=MAX_PERIOD, rtol=PERIOD_RTOL) if ok[i] else None
                   for i in range(P)]
         todo = np.array([ok[i] and period[i] is None and need_motion[i] for i in range(P)], dtype=bool)
-        if res.numerics.method == "gearlib":
+        if res.numerics.exponents:
             lle, err = self._exponents(tables, todo, out["final"])
         else:
             lle, err = np.full(P, np.nan), np.full(P, np.nan)

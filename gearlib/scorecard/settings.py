@@ -24,19 +24,26 @@ NUMERICS_METHODS = ("gearlib", "rk45", "plain-rk4")
 
 @dataclass(frozen=True)
 class Numerics:
-    """Numerics(method="gearlib", rtol=None, atol=None, steps_per_period=None)
+    """Numerics(method="gearlib", rtol=None, atol=None, steps_per_period=None, lle=True)
 
     The integrator of a batch (``NUMERICS_METHODS``): "gearlib" uses ``Resolution.steps_per_period``;
     "rk45" its ``rtol``/``atol``; "plain-rk4" its own ``steps_per_period`` (uniform steps). A batch under
     another integrator than gearlib's has no tangent dynamics: its labels use the Poincare points and the
-    0-1 test (``analysis.decision`` without an exponent)."""
+    0-1 test (``analysis.decision`` without an exponent); ``lle=False`` labels a gearlib batch the same way
+    (the control that separates the integrator from the chaos criterion)."""
     method: str = "gearlib"
     rtol: float | None = None
     atol: float | None = None
     steps_per_period: int | None = None
+    lle: bool = True
 
     def __post_init__(self):
         choice("method", self.method, NUMERICS_METHODS, "numerics")
+
+    @property
+    def exponents(self) -> bool:
+        """Whether the batch measures Lyapunov exponents (gearlib's engine with ``lle``)."""
+        return self.method == "gearlib" and self.lle
 
     @property
     def text(self) -> str:
@@ -44,7 +51,7 @@ class Numerics:
             return f"solve_ivp RK45 rtol={self.rtol:g} atol={self.atol:g}"
         if self.method == "plain-rk4":
             return f"uniform-grid RK4, {self.steps_per_period} steps per period"
-        return "gearlib engine"
+        return "gearlib engine" + ("" if self.lle else " (labels by the 0-1 test)")
 
 
 GEARLIB = Numerics()
