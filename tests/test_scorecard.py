@@ -429,3 +429,21 @@ def test_numerics_is_a_setting_of_the_batch(monkeypatch):
     assert b.get(keys[0]).label == "P1" and b.get(keys[1]).label == "chaos" and math.isnan(b.get(keys[1]).lle)
     with pytest.raises(ValueError, match="numerics"):
         sc.Numerics("ode23")
+
+
+def test_the_likely_numerics_run_through_the_baselines():
+    """LIKELY_NUMERICS run through gearlib.baselines; a fixed-step RK4 repeats a converged orbit to round-off,
+    RK45 at ode45's tolerances scatters it at ~1e-2 of the orbit scale, so its labels repeat to 50 x rtol."""
+    pytest.importorskip("gearlib.baselines")
+    rk45, rk4_64 = sc.LIKELY_NUMERICS[0], sc.LIKELY_NUMERICS[1]
+    assert (rk45.method, rk45.rtol, rk45.atol, rk45.label_rtol) == ("rk45", 1e-3, 1e-6, 0.05)
+    assert rk4_64.label_rtol == 1e-6 and not rk4_64.exponents and not sc.Numerics(lle=False).exponents
+    for n in (rk45, rk4_64):
+        b = sc_batch.Batch(sc.resolution(True, numerics=n))
+        keys = [b.want(sc_batch.Spec(paper_params("light"), "Omega", om)) for om in (0.3, 1.2)]
+        b.run()
+        assert [b.get(k).label for k in keys] == ["P1", "P5"], n.text
+    strict = sc_batch.Batch(sc.resolution(True, numerics=sc.Numerics("rk45", rtol=1e-3, atol=1e-6, period_rtol=1e-6)))
+    key = strict.want(sc_batch.Spec(paper_params("light"), "Omega", 0.3))
+    strict.run()
+    assert strict.get(key).label != "P1"                     # the scatter does not repeat to 1e-6

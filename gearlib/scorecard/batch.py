@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..analysis import MAX_PERIOD, PERIOD_RTOL, decision, detect_period, impact_state
+from ..analysis import MAX_PERIOD, decision, detect_period, impact_state
 from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, monodromy, run_batch
 from ..model import FLOAT_FIELDS, Params
 from ..validate import number
@@ -297,14 +297,15 @@ class Batch:
         pX, pV, ext, status = out["poincare_X"], out["poincare_V"], out["extremes"], out["status"]
         pts_of = [np.column_stack([pX[i], pV[i]]) for i in range(P)]
         ok = np.array([status[i] == 0 and np.all(np.isfinite(ext[i, :2])) for i in range(P)], dtype=bool)
-        period = [detect_period(pts_of[i], max_period=MAX_PERIOD, rtol=PERIOD_RTOL) if ok[i] else None
+        rtol = res.numerics.label_rtol
+        period = [detect_period(pts_of[i], max_period=MAX_PERIOD, rtol=rtol) if ok[i] else None
                   for i in range(P)]
         todo = np.array([ok[i] and period[i] is None and need_motion[i] for i in range(P)], dtype=bool)
         if res.numerics.exponents:
             lle, err = self._exponents(tables, todo, out["final"])
         else:
             lle, err = np.full(P, np.nan), np.full(P, np.nan)
-        dec = [decision(pts_of[i], lle[i], lle_error=err[i], k01=False)
+        dec = [decision(pts_of[i], lle[i], period_rtol=rtol, lle_error=err[i], k01=False)
                if ok[i] and (need_motion[i] or period[i] is not None) else None for i in range(P)]
         self._confirm(tables, dec, pts_of, lle, err)
         states = []

@@ -14,31 +14,46 @@ from ..validate import choice
 __all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
            "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
            "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "LLE_ALIGN", "JUMP_TOLERANCE", "JUMP_FACTOR",
-           "JUMP_MIN_STEP", "CAUSES", "HEAVY_LOADS"]
+           "JUMP_MIN_STEP", "CAUSES", "HEAVY_LOADS", "RK45_SCATTER"]
 
 #: Integrators a batch can run on: gearlib's engine (phase-aligned RK4 with located crossings, the
 #: default), scipy ``solve_ivp`` RK45 (``baselines.rk45``) and a plain fixed-step RK4 on a uniform grid
 #: that ignores the stiffness jumps (``baselines.plain_rk4``).
 NUMERICS_METHODS = ("gearlib", "rk45", "plain-rk4")
+#: RK45's Poincare scatter in units of its rtol: the repeat tolerance of its labels is this x rtol.
+RK45_SCATTER = 50.0
 
 
 @dataclass(frozen=True)
 class Numerics:
-    """Numerics(method="gearlib", rtol=None, atol=None, steps_per_period=None, lle=True)
+    """Numerics(method="gearlib", rtol=None, atol=None, steps_per_period=None, lle=True, period_rtol=None)
 
     The integrator of a batch (``NUMERICS_METHODS``): "gearlib" uses ``Resolution.steps_per_period``;
     "rk45" its ``rtol``/``atol``; "plain-rk4" its own ``steps_per_period`` (uniform steps). A batch under
     another integrator than gearlib's has no tangent dynamics: its labels use the Poincare points and the
     0-1 test (``analysis.decision`` without an exponent); ``lle=False`` labels a gearlib batch the same way
-    (the control that separates the integrator from the chaos criterion)."""
+    (the control that separates the integrator from the chaos criterion); ``period_rtol`` overrides the repeat
+    tolerance of the labels (``label_rtol``)."""
     method: str = "gearlib"
     rtol: float | None = None
     atol: float | None = None
     steps_per_period: int | None = None
     lle: bool = True
+    period_rtol: float | None = None
 
     def __post_init__(self):
         choice("method", self.method, NUMERICS_METHODS, "numerics")
+
+    @property
+    def label_rtol(self) -> float:
+        """The repeat tolerance of the labels (``analysis.detect_period``): ``period_rtol`` if given, else
+        PERIOD_RTOL, and for RK45 ``RK45_SCATTER`` x its rtol: its adaptive steps leave a converged orbit's
+        Poincare points scattered (at rtol 1e-3: 1-3e-2 of the orbit scale, light load Omega = 0.3 and the P5
+        at 1.2), a cloud a figure shows as one dot; a fixed-step map repeats them to round-off."""
+        from ..analysis import PERIOD_RTOL
+        if self.period_rtol is not None:
+            return float(self.period_rtol)
+        return max(PERIOD_RTOL, RK45_SCATTER * float(self.rtol)) if self.method == "rk45" else PERIOD_RTOL
 
     @property
     def exponents(self) -> bool:
@@ -48,7 +63,7 @@ class Numerics:
     @property
     def text(self) -> str:
         if self.method == "rk45":
-            return f"solve_ivp RK45 rtol={self.rtol:g} atol={self.atol:g}"
+            return f"solve_ivp RK45 rtol={self.rtol:g} atol={self.atol:g} (labels repeat to {self.label_rtol:g})"
         if self.method == "plain-rk4":
             return f"uniform-grid RK4, {self.steps_per_period} steps per period"
         return "gearlib engine" + ("" if self.lle else " (labels by the 0-1 test)")
