@@ -216,7 +216,7 @@ def _chunk(points, state, *, x0, v0, transient, periods, steps_per_period, sampl
     Lyapunov exponents from the final states."""
     n = len(points)
     kw = dict(transient=transient, periods=periods, steps_per_period=steps_per_period,
-              samples_per_period=samples_per_period, series_periods=series_periods)
+              samples_per_period=samples_per_period, series_periods=series_periods, warn=False)
     if order == "parallel":
         r = _engine.run_batch(points, np.full(n, x0), np.full(n, v0), **kw)
     else:
@@ -229,6 +229,8 @@ def _chunk(points, state, *, x0, v0, transient, periods, steps_per_period, sampl
             x, v = ri["final"][0] if ri["status"][0] == 0 else (float(x0), float(v0))
         r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     out = {k: r[k] for k in ("poincare_X", "poincare_V", "extremes", "status", "final")}
+    if transient == _engine.AUTO:
+        out["transient"] = r["transient"]
     if series_periods:
         out["series_X"], out["series_V"] = r["series_X"], r["series_V"]
     if lle_periods:
@@ -246,11 +248,13 @@ def _carry(result, *, x0, v0, order, **_):
     return float(x0), float(v0)
 
 
-def _outputs(periods, nsq, n_lle):
+def _outputs(periods, nsq, n_lle, auto=False):
     f8 = np.float64
     out = {"poincare_X": ((periods,), f8, np.nan), "poincare_V": ((periods,), f8, np.nan),
            "extremes": ((4,), f8, np.nan), "status": ((), np.int64, STATUS_NOT_COMPUTED),
            "final": ((2,), f8, np.nan)}
+    if auto:
+        out["transient"] = ((), np.int64, -1)
     if nsq:
         out["series_X"] = ((nsq,), f8, np.nan)
         out["series_V"] = ((nsq,), f8, np.nan)
@@ -296,6 +300,8 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
         coords = dict(coords, u=("t", np.arange(nsq) / Q))
     if "lle" in res:
         data["lle"] = (dims, rs(res["lle"]))
+    if "transient" in res:  # transient="auto": the transient periods each point ran
+        data["transient_periods"] = (dims, rs(res["transient"]))
     ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(periods)))
     from . import store as _store
 
@@ -354,7 +360,9 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
 
     Integrate eq. (17) at every value of parameter ``name`` (one of ``SWEEPABLE``) with the other fields of
     ``params``: ``transient`` mesh periods discarded, ``periods`` recorded (one Poincare point each; below
-    2 x analysis.MAX_PERIOD a ``ShortRecordWarning`` says motion labels are unreliable).
+    2 x analysis.MAX_PERIOD a ``ShortRecordWarning`` says motion labels are unreliable);
+    ``transient="auto"``: each point's transient ends once its Poincare sequence has converged to a
+    periodic orbit, at most 500 periods (``engine.run_batch``; variable ``transient_periods``).
     ``start``: "zero" (every point from (x0, v0), parallel), "continue-forward" / "continue-backward"
     (each value from the previous value's final state). ``keep="series"`` also stores X, X' over the last
     ``series_periods`` periods at ``samples_per_period`` uniform samples per period (for spectra).
@@ -376,7 +384,7 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     values = _values(name, values)
     choice("start", start, START_MODES, "start mode")
     choice("keep", keep, KEEP_MODES, "keep mode")
-    transient = integer("transient", transient, 0, 10**7)
+    transient = _engine.transient_arg(transient)
     periods = integer("periods", periods, 1, 10**6)
     S = integer("steps_per_period", steps_per_period, 8, 65536)
     Q = integer("samples_per_period", samples_per_period, 4, 4096)
@@ -387,6 +395,7 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     n_series = min(series_periods, periods) if keep == "series" else 0
     check_memory(values.size, memory_per_point(periods, n_series * Q, bool(n_lle)), store, "sweep")
     _warn_periods(periods)
+    _engine.check_transient(points, transient)
     order = {"zero": "parallel", "continue-forward": "forward", "continue-backward": "backward"}[start]
     kwargs = dict(x0=x0, v0=v0, transient=transient, periods=periods, steps_per_period=S, samples_per_period=Q,
                   series_periods=n_series, lle_periods=n_lle, order=order)
@@ -406,7 +415,8 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     alone = order != "parallel" or isinstance(points, Varied)
     cost = _cost_per_point(transient, periods, S, n_lle, alone, isinstance(points, Varied))
     return _execute(points, build, kind="sweep", arguments=arguments, inputs={name: values},
-                    outputs=_outputs(periods, n_series * Q, n_lle), kwargs=kwargs, order=order, store=store,
+                    outputs=_outputs(periods, n_series * Q, n_lle, transient == _engine.AUTO), kwargs=kwargs,
+                    order=order, store=store,
                     scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone, dim=name)
 
 
@@ -425,7 +435,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     v2 = _values(name2, values2)
     if name1 == name2:
         raise ValueError(f"name2={name2!r} must differ from name1")
-    transient = integer("transient", transient, 0, 10**7)
+    transient = _engine.transient_arg(transient)
     periods = integer("periods", periods, 1, 10**6)
     S = integer("steps_per_period", steps_per_period, 8, 65536)
     x0, v0 = _engine.check_state(x0, v0)
@@ -433,6 +443,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     points = _points(params, **{name1: a.ravel(), name2: c.ravel()})
     check_memory(len(points), memory_per_point(periods), store, "sweep_grid")
     _warn_periods(periods)
+    _engine.check_transient(points, transient)
     kwargs = dict(x0=x0, v0=v0, transient=transient, periods=periods, steps_per_period=S, samples_per_period=4,
                   series_periods=0, lle_periods=0, order="parallel")
     base = {k: v for k, v in params.as_dict().items() if k not in (name1, name2)}
@@ -449,6 +460,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     alone = isinstance(points, Varied)
     cost = _cost_per_point(transient, periods, S, 0, False, alone)
     return _execute(points, build, kind="sweep_grid", arguments=arguments, inputs={name1: v1, name2: v2},
-                    outputs=_outputs(periods, 0, 0), kwargs=kwargs, order="parallel", store=store,
+                    outputs=_outputs(periods, 0, 0, transient == _engine.AUTO), kwargs=kwargs, order="parallel",
+                    store=store,
                     scheduler=scheduler, chunk=chunk, cost_s=cost, progress=progress, batched=not alone,
                     dim=name1, row_len=v2.size)

@@ -18,6 +18,9 @@ from .options import add_param_options, changed_fields
 
 ORDER = 40
 
+#: --heavy-load choices -> scorecard.HEAVY_LOADS names.
+HEAVY_CHOICES = {"smaller-error": "smaller error", "heavier-load": "heavier load"}
+
 #: The keys of every statement of the JSON object, in order.
 STATEMENT_KEYS = ("id", "kind", "stated", "computed", "match", "cause", "evidence")
 
@@ -42,8 +45,11 @@ def scorecard_json(rows, statements, reading) -> dict:
     """scorecard_json(rows, statements, reading) -> {"matched", "total", "reading", "statements": [...]}
 
     ``rows`` from ``scorecard.evaluate``, ``statements`` the table they were evaluated from (for each row's
-    kind: motion, impact or model). Per statement: id, kind, stated, computed, match (bool), cause (None for
-    a match), evidence (None: not computed yet)."""
+    kind: motion, impact, jump or model). Per statement: id, kind, stated, computed, match (bool), cause (None
+    for a match; else '<cause>: <why>', the cause one of ``scorecard.CAUSES``), evidence (None, or
+    {"params": {"load", and every Params field that differs from paper_params(load)}, "x0", "v0", "motion"}:
+    ``python -m gearlib state`` with those parameters and that initial state reaches the stated motion, or
+    the stated impact state for an impact statement)."""
     from ..scorecard import score
 
     kind = {s["id"]: s["kind"] for s in statements}
@@ -51,13 +57,24 @@ def scorecard_json(rows, statements, reading) -> dict:
     return {"matched": matched, "total": total, "reading": dict(reading),
             "statements": [{"id": r["id"], "kind": kind[r["id"]], "stated": r["stated"], "computed": r["computed"],
                             "match": bool(r["match"]), "cause": None if r["match"] else r["cause"],
-                            "evidence": None} for r in rows]}
+                            "evidence": None if r["match"] else r.get("evidence")} for r in rows]}
+
+
+def state_command(evidence) -> list:
+    """state_command(evidence) -> the ``python -m gearlib state`` arguments that re-run an evidence point."""
+    args = ["state"]
+    for k, v in evidence["params"].items():
+        args += [f"--{k}", str(v)]
+    return args + ["--x0", repr(float(evidence["x0"])), "--v0", repr(float(evidence["v0"])), "--json"]
 
 
 def _setup_text(fields):
     if not fields:
         return "paper_params(load) (the statements' loads and section set-ups)"
-    given = ", ".join(f"{k}={v!r}" for k, v in fields.items())
+    from ..scorecard import HEAVY_LOADS
+    given = ", ".join(f"{k}={v!r}" if k != "heavy_load" else
+                      f"the heavy load read as the {v} ({', '.join(f'{a}={b}' for a, b in HEAVY_LOADS[v].items())})"
+                      for k, v in fields.items())
     ratio = " (Fa follows the printed Fm/Fa: 0.5 light, 2 heavy)" if "Fm" in fields and "Fa" not in fields else ""
     return f"paper_params(load) with {given}{ratio}"
 
@@ -66,7 +83,10 @@ def _run(args) -> int:
     from .. import scorecard as sc
 
     fields = changed_fields(args)
-    setup = sc.setup_of(**fields) if fields else None   # ValueError -> one-line error in main()
+    heavy = HEAVY_CHOICES.get(args.heavy_load)
+    setup = sc.setup_of(heavy=heavy, **fields) if fields or heavy else None   # ValueError -> one-line error
+    if heavy:
+        fields = dict(fields, heavy_load=heavy)
     statements = sc.load_statements()
     res = sc.QUICK if args.quick else sc.PUBLICATION
     print(f"scorecard: {len(statements)} statements at {'quick' if args.quick else 'publication'} resolution "
@@ -91,6 +111,11 @@ def register(subparsers) -> None:
                     "statement (with --Fm and no --Fa, Fa follows the printed ratio Fm/Fa = 0.5 light, 2 heavy); "
                     "--load only picks the load whose values the JSON 'reading' lists.")
     add_param_options(p)
+    p.add_argument("--heavy-load", choices=tuple(HEAVY_CHOICES), default=None,
+                   help="reading of the heavy load (only Fm/Fa = 2 is printed; default: paper_params('heavy')): "
+                        "smaller-error = Fm 0.1, Fa 0.05 (the light load's force, a 4x smaller error), heavier-load "
+                        "= Fm 0.4, Fa 0.2 (the light load's error, a 4x larger force); scorecard.HEAVY_LOADS, "
+                        "applied to the heavy load only, after the other options")
     p.add_argument("--quick", action="store_true",
                    help="reduced resolution (scorecard.QUICK: shorter runs, coarser sweeps)")
     p.add_argument("--json", action="store_true",
