@@ -43,11 +43,11 @@ SWEEP_TRANSIENT = 500
 SWEEP_PERIODS = 200
 SWEEP_STEPS = 256
 #: Floating-point operations per point-step of the sweep kernel's vector pass in the transient periods (the
-#: bulk of the work; shared zeta, phi = 0, the benchmark's case), counted in the generated AVX-512 assembly
-#: of that loop (8 point-steps per iteration): 23 FMA (2 each) + 6 adds + 6 subtracts, per lane; min, max,
-#: abs and compares not counted (docs/engine.md, "Work per step"). The same count for the kernel of branch
-#: house was 67 (24 FMA, 8 mul, 6 add, 5 sub).
-FLOPS_PER_POINT_STEP = 58
+#: bulk of the work; shared zeta, phi = 0: the benchmark's case), counted in the generated AVX-512 assembly
+#: of that loop (8 point-steps per iteration, ``kernel_loops()``): 23 FMA (2 each) + 7 adds + 6 subtracts +
+#: 3 multiplies per lane; min, max, abs and compares not counted (docs/engine.md, "Work per step"). The
+#: same count for the kernel of branch house was 67 (24 FMA, 8 mul, 6 add, 5 sub).
+FLOPS_PER_POINT_STEP = 62
 
 
 def _err(points, ref):
@@ -182,3 +182,66 @@ def format_report(r: dict) -> str:
     if r.get("explore_update_ms") is not None:
         lines.append(f"explorer update (compute): median {r['explore_update_ms']:.1f} ms")
     return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------- the generated assembly
+_ASM_SCRIPT = """
+import json, sys
+import numpy as np
+from gearlib import engine, kernels, paper_params
+from gearlib.engine import Points
+pts = Points.of(paper_params("light"), Omega=np.linspace(0.5, 1.5, 16))
+engine.run_batch(pts, np.zeros(16), np.zeros(16), transient=1, periods=1)
+sys.stdout.write(kernels.run_points.inspect_asm(kernels.run_points.signatures[0]))
+"""
+
+
+def _vector_loops(asm: str, max_len: int = 200):
+    """Innermost loops of an x86 asm listing that use zmm registers: per loop the instruction counts."""
+    import collections
+    import re
+
+    labels, ins = {}, []
+    for line in asm.splitlines():
+        s = line.strip()
+        m = re.match(r"^(\.?L\w+|\w+):", s)
+        if m:
+            labels[m.group(1)] = len(ins)
+            ins.append(("L", m.group(1)))
+        elif s and not s.startswith((".", "#")):
+            ins.append(("I", s.split("#")[0].strip()))
+    out = []
+    for k, (t, s) in enumerate(ins):
+        if t != "I" or not s.startswith("j") or len(s.split()) < 2:
+            continue
+        tgt = s.split()[1]
+        if tgt not in labels or labels[tgt] >= k:
+            continue
+        body = [x for tt, x in ins[labels[tgt]:k + 1] if tt == "I"]
+        if len(body) > max_len or sum("zmm" in x for x in body) < 30:
+            continue
+        ops = collections.Counter(x.split()[0] for x in body)
+        vec = [x for x in body if "zmm" in x or x.split()[0].startswith("k")]
+        flops = sum(2 if re.match(r"vf(n)?m(add|sub)\d*pd", x.split()[0]) else
+                    1 if re.match(r"v(add|sub|mul|div)pd", x.split()[0]) else 0 for x in vec)
+        out.append({"label": tgt, "instructions": len(body), "vector_instructions": len(vec),
+                    "flops_per_lane": flops, "ops": dict(ops.most_common())})
+    return out
+
+
+def kernel_loops() -> list:
+    """kernel_loops() -> list of dicts: the vectorised inner loops of ``kernels.run_points`` as compiled on
+    this machine (a fresh compile in a temporary numba cache, with this process's NUMBA_CPU_FEATURES):
+    instructions per iteration (8 point-steps), of them vector (zmm / mask) instructions, and the
+    floating-point operations per lane (FMA 2, add / sub / mul / div 1; min, max, abs, compares 0). The
+    source of FLOPS_PER_POINT_STEP and of the counts in docs/engine.md. Takes a minute (compilation)."""
+    import os
+    import subprocess
+    import sys
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        asm = subprocess.run([sys.executable, "-c", _ASM_SCRIPT], capture_output=True, text=True, env=env,
+                             check=True).stdout
+    return _vector_loops(asm)

@@ -177,19 +177,27 @@ def _max_step(breakpoints, steps_per_period):
 def steps_for(breakpoints, T, steps_per_period: int = STEPS_PER_PERIOD):
     """steps_for(breakpoints, T, steps_per_period=256) -> int array: the steps per mesh period of each
     mesh period T (tau): steps_per_period times the smallest power of two 2^k for which the longest step of
-    the phase grid is at most H_MAX in tau (k = 0 at the paper's Omega >= 0.05)."""
+    the phase grid is at most H_MAX in tau (k = 0 at the paper's Omega >= 0.05). A period that would need
+    more than MAX_STEPS_PER_PERIOD (Omega below ~1.2e-5) keeps steps_per_period, with a UserWarning: its
+    run diverges or is inaccurate as before the bound."""
     T = np.atleast_1d(np.asarray(T, dtype=float))
     bp = tuple(float(u) for u in breakpoints)
-    out = np.empty(T.size, dtype=np.int64)
+    S0 = int(steps_per_period)
+    out = np.full(T.size, S0, dtype=np.int64)
+    too_long = []
     for i, t in enumerate(T):
-        S = int(steps_per_period)
-        while _max_step(bp, S) * t > H_MAX:
-            if 2 * S > MAX_STEPS_PER_PERIOD:
-                raise ValueError(f"Omega={2 * np.pi / t!r} is out of range: it needs more than "
-                                 f"{MAX_STEPS_PER_PERIOD} steps per mesh period to keep the step below "
-                                 f"H_MAX={H_MAX} (allowed Omega > {2 * np.pi / (MAX_STEPS_PER_PERIOD * H_MAX):.2g})")
+        S = S0
+        while _max_step(bp, S) * t > H_MAX and 2 * S <= MAX_STEPS_PER_PERIOD:
             S *= 2
-        out[i] = S
+        if _max_step(bp, S) * t > H_MAX:
+            too_long.append(t)
+        else:
+            out[i] = S
+    if too_long:
+        warnings.warn(f"Omega={2 * np.pi / max(too_long):.3g}{' and others' if len(too_long) > 1 else ''} needs more "
+                      f"than {MAX_STEPS_PER_PERIOD} steps per mesh period to keep the step below H_MAX={H_MAX} "
+                      f"(Omega > {2 * np.pi / (MAX_STEPS_PER_PERIOD * H_MAX):.2g}): it runs with {S0} steps per period "
+                      f"and may diverge", UserWarning, stacklevel=3)
     return out
 
 

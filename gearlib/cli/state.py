@@ -8,12 +8,22 @@ import json
 
 import numpy as np
 
+import argparse
+
 from ..analysis import classify
-from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
+from ..engine import AUTO, PERIODS, STEPS_PER_PERIOD, TRANSIENT, auto_transient, transient_arg
 from ..integrate import METHODS, simulate
 from .options import add_param_options, params_from_args
 
 ORDER = 20
+
+
+def transient_option(text):
+    """argparse type of ``--transient``: an integer >= 0 or "auto"."""
+    try:
+        return transient_arg(text if text == AUTO else int(text))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"{text!r}: an integer >= 0 or {AUTO!r}") from e
 
 
 def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0=0.0, v0=0.0,
@@ -22,13 +32,19 @@ def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0
     steps_per_period=256) -> dict
 
     The classified state of one parameter point: motion label ("P5", "chaos", "quasi-periodic",
-    "diverged"), period, impact state, largest Lyapunov exponent and the dynamic load extremes."""
+    "diverged"), period, impact state, largest Lyapunov exponent, the dynamic load extremes and the
+    transient run. ``transient="auto"``: the periods the fast kernel's adaptive transient needs at this point
+    (``engine.auto_transient``: until its Poincare sequence has converged, at most 500), then the chosen
+    method with that transient (for the fast method the same bits as ``sweep(..., transient="auto")``)."""
+    transient = transient_arg(transient)
+    if transient == AUTO:
+        transient = int(auto_transient([params], [x0], [v0], steps_per_period=steps_per_period)[0])
     r = simulate(params, transient, periods, method=method, x0=x0, v0=v0, steps_per_period=steps_per_period)
     m = classify(r)
     f = lambda v: None if v is None or not np.isfinite(v) else float(v)  # noqa: E731
     return {"motion": m.label, "period": m.period, "impact": m.impact, "lle": f(m.lle),
             "Fk_min": f(r.Fk_min), "Fk_max": f(r.Fk_max), "x_min": f(r.x_min), "x_max": f(r.x_max),
-            "status": r.status, "message": r.message}
+            "status": r.status, "message": r.message, "transient": transient}
 
 
 def _run(args) -> int:
@@ -50,7 +66,9 @@ def register(subparsers) -> None:
                                           "Parameters default to paper_params(--load).")
     add_param_options(p)
     p.add_argument("--method", choices=METHODS, default="fast", help="integrator (default fast)")
-    p.add_argument("--transient", type=int, default=TRANSIENT, help=f"transient mesh periods (default {TRANSIENT})")
+    p.add_argument("--transient", type=transient_option, default=TRANSIENT,
+                   help=f"transient mesh periods, or 'auto': until the Poincare points have converged to a periodic "
+                        f"orbit, at most {TRANSIENT} (default {TRANSIENT})")
     p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS})")
     p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
                    help=f"RK4 steps per mesh period of the fast method (default {STEPS_PER_PERIOD})")

@@ -9,6 +9,7 @@ from ..engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT
 from ..sweeps import KEEP_MODES, SWEEPABLE, sweep
 from . import CLIError
 from .options import add_param_options, params_from_args
+from .state import transient_option
 
 ORDER = 30
 
@@ -41,7 +42,9 @@ def register(subparsers) -> None:
     p.add_argument("--start", type=float, required=True, help="first value")
     p.add_argument("--stop", type=float, required=True, help="last value")
     p.add_argument("--num", type=int, default=1000, help="number of values (default 1000)")
-    p.add_argument("--transient", type=int, default=TRANSIENT, help=f"transient mesh periods (default {TRANSIENT})")
+    p.add_argument("--transient", type=transient_option, default=TRANSIENT,
+                   help=f"transient mesh periods, or 'auto': each point until its Poincare points have converged "
+                        f"to a periodic orbit, at most {TRANSIENT} (default {TRANSIENT})")
     p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS})")
     p.add_argument("--record", type=int, help="renamed: use --periods")
     p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,

@@ -14,8 +14,8 @@ every point is stored unconditionally (a store port is free, a masked store cost
 
 In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside a step that
 turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it was
-given before the exact test): steps whose X' changes sign are marked, and the scalar path evaluates that
-bound and, for those that pass it without a crossing, the turning point only.
+given before the new test): the vector pass marks those steps and the scalar path evaluates, for those
+without a crossing, the turning point only.
 """
 from __future__ import annotations
 
@@ -89,8 +89,8 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl
     """Recorded periods, one point: ``_lane_plain`` (-b and 2b derived here: LLVM does not vectorise
     the loop with all those arrays and these four more) plus the node extremes of X and of the
     load Fk = K f(X) just after the step's start and just before its end; cand bit 1 marks a step whose X'
-    changes sign (the scalar path checks its turning point against the kink, ``steps._turns_near_kink``,
-    and puts it into the extremes). True if either bit is set."""
+    changes sign near the kink by the bound ``steps._turns_near_kink`` (the scalar path puts its turning
+    point into the extremes). True if either bit is set."""
     du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     xx = x[p]
     vv = v[p]
@@ -114,7 +114,8 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl
     fmin[p] = min(fmin[p], min(fk, fk0))
     fmax[p] = max(fmax[p], max(fk, fk0))
     cc = _crosses(xx, xn, vv, vn, hs + hs, bb + bb, m2l[p])
-    turn = vv * vn <= 0.0
+    # steps._turns_near_kink (the same arithmetic without its short-circuit "and")
+    turn = (vv * vn <= 0.0) & (abs(abs(xn) - bb) <= 2.0 * h * (abs(vv) + abs(vn)))
     cand[p] = np.uint8(cc) | (np.uint8(turn) << np.uint8(1))
     return cc | turn
 
@@ -295,9 +296,9 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                             h = du * Tl[p]
                             bb = bl[p]
                             if flag == 2:
-                                # X' changes sign, no crossing: if the turning point is near the kink by the
-                                # bound of steps._turns_near_kink, the scalar location would return the vector
-                                # result and put the cubic's turning point into the extremes
+                                # the step turns near the kink (steps._turns_near_kink), no crossing: the scalar
+                                # location would return the vector result and put the cubic's turning point
+                                # into the extremes
                                 xx = xs[p]
                                 vv = vs[p]
                                 if not _turns_near_kink(x[p], vv, v[p], h, bb):

@@ -1,0 +1,163 @@
+"""The sweep kernel's fast paths: the branch-free crossing test (no missed crossing, few false positives),
+the kernel variants (shared zeta, phi = 0, padded chunks) giving the same bits as the general code, and the
+redo counts. Speed itself is measured by `make bench`, never asserted here."""
+import math
+
+import numba
+import numpy as np
+import pytest
+from numba import njit
+
+import gearlib as gl
+from gearlib import engine
+from gearlib.engine import Points
+from gearlib.kernels import steps
+
+HEAVY = gl.paper_params("heavy")
+LIGHT = gl.paper_params("light")
+
+
+@njit(cache=False)
+def _cubic_reaches(x0, x1, v0, v1, h, b, n):
+    """Brute force: does the cubic Hermite of the step reach |X| = b at one of n + 1 points of [0, 1]
+    or change region between them?"""
+    d0 = h * v0
+    d1 = h * v1
+    prev = 0
+    for i in range(n + 1):
+        s = i / n
+        y = steps._herm(x0, x1, d0, d1, s)
+        r = 1 if y > b else (-1 if y < -b else 0)
+        if i > 0 and r != prev:
+            return True
+        prev = r
+    return False
+
+
+@njit(cache=False)
+def _check_random(seed, m):
+    """Random steps near the kink: (cubics reaching +-b that _crosses misses - by dense sampling or by the
+    scalar path's own location -, steps flagged without reaching, steps reaching)."""
+    np.random.seed(seed)
+    missed = 0
+    flagged_only = 0
+    reached = 0
+    for _ in range(m):
+        b = 0.05 + np.random.random() * 1.5
+        h = 10.0 ** (-3.0 + 2.5 * np.random.random())
+        x0 = b + (np.random.random() - 0.5) * 0.2
+        v0 = (np.random.random() - 0.5) * 2.0
+        v1 = v0 + (np.random.random() - 0.5) * 4.0 * h
+        x1 = x0 + 0.5 * h * (v0 + v1) + (np.random.random() - 0.5) * h ** 3
+        if np.random.random() < 0.5:
+            x0, x1, v0, v1 = -x0, -x1, -v0, -v1
+        hs = h * (1.0 / 6.0)
+        flag = steps._crosses(x0, x1, v0, v1, hs + hs, b + b, 2.0 * steps.CROSSING_MARGIN * (1.0 + b))
+        s, _e1, _e2 = steps._first_crossing(x0, x1, h * v0, h * v1, b, 1e-9)  # what the scalar path splits
+        real = _cubic_reaches(x0, x1, v0, v1, h, b, 2000) or not (s < 0.0 or s >= 1.0 - 1e-12)
+        reached += real
+        missed += real and not flag
+        flagged_only += flag and not real
+    return missed, flagged_only, reached
+
+
+def test_crossing_test_never_misses_a_cubic_that_reaches_the_kink():
+    missed, flagged_only, reached = _check_random(1, 20000)
+    assert reached > 2000  # the random steps are near the kink: many reach it
+    assert missed == 0
+    # the hull of the Bernstein coefficients overestimates the turning excursion: some false positives on
+    # steps built to turn at the kink, but a small share of the flagged steps
+    assert flagged_only < 0.02 * reached, (flagged_only, reached)  # measured: 7 of 2324
+
+
+@njit(cache=False)
+def _count_old_new(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec):
+    """Over n_rec periods after n_trans: steps with a located crossing, flagged by the old bound
+    (steps._may_cross) and by the new test (steps._crosses), on the plain RK4 trajectory."""
+    S = grid.size - 1
+    real = old = new = 0
+    ext = np.empty(3)
+    for per in range(n_trans + n_rec):
+        for j in range(S):
+            du = grid[j + 1] - grid[j]
+            h = du * T
+            xn, vn, _k1 = steps._rk4_plain(x, v, h, b, z2, Fm, Ac, As, K[j, 0], K[j, 1], K[j, 2], D[j, 0], D[j, 1],
+                                           D[j, 2], C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
+            if per >= n_trans:
+                s, _e1, _e2 = steps._first_crossing(x, xn, h * v, h * vn, b, 1e-9)
+                real += not (s < 0.0 or s >= 1.0 - 1e-12)
+                old += steps._may_cross(x, xn, v, vn, h, b)
+                hs = h * (1.0 / 6.0)
+                new += steps._crosses(x, xn, v, vn, hs + hs, b + b, 2.0 * steps.CROSSING_MARGIN * (1.0 + b))
+            ext[0] = np.inf
+            ext[1] = -np.inf
+            xn, vn, _a, _b = steps.step_point(x, v, 0.0, 0.0, h, j, grid[j], du, K, D, C, Sn, z2, Fm, Ac, As, b,
+                                              False, ext, xn, vn, True)
+            x = xn
+            v = vn
+    return real, old, new
+
+
+def test_redo_steps_on_an_impacting_orbit_are_crossings():
+    """Heavy load, Omega = 0.5686: a single-sided impacting orbit, two crossings per period, whose turning
+    point sits near the kink: the old bound sent 50 % more steps than crossings to the scalar path."""
+    p = HEAVY.replace(Omega=0.5686)
+    r = engine.run_batch([p], [0.0], [0.0], transient=300, periods=100)
+    redo, crossing = r["redo"][0, 0], r["redo"][0, 1]
+    assert crossing >= 400 and gl.analysis.impact_state(r["extremes"][0, 0], r["extremes"][0, 1], p.b) != "none"
+    assert redo - crossing <= 0.05 * redo, (redo, crossing)
+    # the same orbit, the old and the new test side by side over the recorded periods
+    grid, K, D, C, Sn = engine.step_tables(p)
+    T, z2, Fm, Ac, As, b = engine.point_arrays([p])
+    real, old, new = _count_old_new(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn, 300, 100)
+    assert real >= 150
+    assert old - real > 0.05 * old           # the old bound fails the criterion here ...
+    assert new - real <= 0.05 * new, (new, real)  # ... the new test meets it
+
+
+def _rows_equal(a, b):
+    for k in ("poincare_X", "poincare_V", "extremes", "status", "final", "series_X", "series_V"):
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+@pytest.mark.parametrize("field, values", [("zeta", np.linspace(0.02, 0.2, 19)),    # per-point 2 zeta D
+                                           ("phi", np.linspace(0.0, 3.0, 19)),      # the sin(phi) term
+                                           ("Omega", np.linspace(0.4, 1.9, 19))])   # shared zeta, phi = 0
+def test_kernel_variants_give_the_bits_of_single_point_runs(field, values):
+    """A batch runs the variant its chunk allows (shared zeta / phi = 0 / general); a single point runs
+    the shared-zeta variant, with phi = 0 when its phi is 0: every row of the batch must have the bits of
+    the point run alone (also through the series and the scalar path)."""
+    pts = Points.of(LIGHT.replace(b=0.6), **{field: values})
+    kw = dict(transient=30, periods=6, samples_per_period=8, series_periods=3)
+    batch = engine.run_batch(pts, np.zeros(len(values)), np.zeros(len(values)), **kw)
+    assert batch["redo"][:, 1].sum() > 0  # crossings were split
+    for i in (0, 7, 18):
+        one = engine.run_batch(pts.take([i]), [0.0], [0.0], **kw)
+        _rows_equal({k: v[i:i + 1] for k, v in batch.items()}, one)
+
+
+def test_padded_chunks_and_threads_do_not_change_bits():
+    """37 points: chunks of 16 padded lanes (2 threads) or 48 (1 thread); a 5-point subset; same bits."""
+    vals = np.linspace(0.3, 2.0, 37)
+    pts = Points.of(HEAVY, Omega=vals)
+    kw = dict(transient=40, periods=8)
+    old = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = engine.run_batch(pts, 0.0, 0.0, **kw)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = engine.run_batch(pts, 0.0, 0.0, **kw)
+    finally:
+        numba.set_num_threads(old)
+    _rows_equal(one, two)
+    sub = engine.run_batch(pts.take(np.arange(10, 15)), 0.0, 0.0, **kw)
+    _rows_equal({k: v[10:15] for k, v in one.items()}, sub)
+
+
+def test_chunk_sizes_are_whole_vector_blocks():
+    from gearlib.kernels import CHUNK, chunk_size
+    for P in (1, 7, 16, 27, 100, 1000, 10**5):
+        for threads in (1, 2, 8):
+            c = chunk_size(P, threads)
+            assert c % 16 == 0 and 16 <= c <= CHUNK
+            assert math.ceil(P / c) >= min(math.ceil(P / 16), 2 * threads) or c == CHUNK
