@@ -21,6 +21,7 @@ import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 from . import kernels as _k
@@ -269,10 +270,11 @@ def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
          "status": np.empty(n, np.int64), "final": np.empty((n, 2)), "series_X": np.full((n, nsq), np.nan),
          "series_V": np.full((n, nsq), np.nan), "strobe_X": np.empty((n, n_trans if strobe else 0)),
          "strobe_V": np.empty((n, n_trans if strobe else 0)), "redo": np.empty((n, 3), np.int64)}
-    _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
-                  b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
-                  r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"], r["series_X"],
-                  r["series_V"], r["strobe_X"], r["strobe_V"], r["redo"], _k.chunk_size(n, _k.numba_threads()))
+    with numba.parallel_chunksize(1):  # chunks handed out one at a time: their costs differ (crossings)
+        _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
+                      b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
+                      r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"], r["series_X"],
+                      r["series_V"], r["strobe_X"], r["strobe_V"], r["redo"], _k.chunk_size(n, _k.numba_threads()))
     return r
 
 

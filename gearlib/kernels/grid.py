@@ -22,9 +22,9 @@ CHUNK_LANES = 16
 
 
 def chunk_size(P, threads):
-    """Points per chunk: enough chunks for every thread (two each), at most CHUNK, a multiple of
-    CHUNK_LANES."""
-    c = -(-P // max(1, 2 * threads))
+    """Points per chunk: enough chunks for every thread (four each: the engine hands them out one at a
+    time, so a thread that got cheap chunks takes more), at most CHUNK, a multiple of CHUNK_LANES."""
+    c = -(-P // max(1, 4 * threads))
     c = -(-c // CHUNK_LANES) * CHUNK_LANES
     return int(min(CHUNK, max(CHUNK_LANES, c)))
 
