@@ -168,9 +168,11 @@ def format_report(r: dict) -> str:
         f"    uniform RK4 (numba prange) on the same diagram: {r['plain_rk4_1000_s']:.3f} s, "
         f"ratio {r['ratio_vs_plain_rk4']:.2f}; error ratio {r['plain_rk4_error_ratio']:.3g}",
         f"    transient='auto': light {r['sweep_auto_light_s']:.3f} s (speedup {r['auto_speedup_light']:.2f}, "
-        f"mean transient {r['auto_mean_transient_light']:.0f}, labels equal {r['auto_labels_equal_light']}/{r['sweep_points']}); "
+        f"mean transient {r['auto_mean_transient_light']:.0f}, labels equal "
+        f"{r['auto_labels_equal_light']}/{r['sweep_points']}); "
         f"heavy {r['sweep_heavy_s']:.3f} -> {r['sweep_auto_heavy_s']:.3f} s (speedup {r['auto_speedup_heavy']:.2f}, "
-        f"mean transient {r['auto_mean_transient_heavy']:.0f}, labels equal {r['auto_labels_equal_heavy']}/{r['sweep_points']})",
+        f"mean transient {r['auto_mean_transient_heavy']:.0f}, labels equal "
+        f"{r['auto_labels_equal_heavy']}/{r['sweep_points']})",
         f"(c) ratio vs solve_ivp (time per trajectory-period): {r['ratio_vs_solve_ivp']:.0f}",
         f"(d) RK4 steps per second per core: {r['steps_per_s_per_core']:.3e}; {r['gflops']:.1f} GFLOP/s "
         f"({r['flops_per_point_step']} flops per point-step)",

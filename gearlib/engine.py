@@ -29,7 +29,8 @@ from .model import FLOAT_FIELDS, Params, coefficients
 from .validate import choice, integer, number, numbers
 
 __all__ = ["STEPS_PER_PERIOD", "TRANSIENT", "PERIODS", "LLE_TRANSIENT", "LLE_PERIODS", "START_MODES",
-           "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES", "Points",
+           "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES",
+           "ShortTransientWarning", "Points",
            "step_tables", "steps_for", "point_arrays", "groups", "step_groups", "run_batch", "run",
            "auto_transient", "check_transient", "transient_arg", "lyapunov_many", "largest_lyapunov", "monodromy",
            "check_state"]
@@ -70,6 +71,11 @@ PROGRESS_BATCH = 512
 PROGRESS_AFTER_S = 3.0
 #: ... from this rough cost of one RK4 point-step on one core [s] (for the estimate only).
 STEP_COST_S = 6e-9
+
+
+class ShortTransientWarning(UserWarning):
+    """The transient covers fewer than TRANSIENT_DAMPING_TIMES damping time constants 1/zeta
+    (``check_transient``)."""
 
 
 @dataclass(frozen=True)
@@ -225,15 +231,16 @@ def transient_arg(transient, name="transient"):
 
 
 def check_transient(points, transient, stacklevel=3):
-    """check_transient(points, transient) -> None: a UserWarning when the transient (mesh periods; for
-    "auto" its maximum TRANSIENT) covers fewer than TRANSIENT_DAMPING_TIMES damping time constants 1/zeta
+    """check_transient(points, transient) -> None: a ShortTransientWarning (a UserWarning) when the
+    transient (mesh periods; for "auto" its maximum TRANSIENT) covers fewer than TRANSIENT_DAMPING_TIMES
+    damping time constants 1/zeta
     of some point (in tau: transient 2 pi/Omega): at large Omega the default 500 periods are a few tau
     units only (Omega = 999: 3.1 tau, against 1/zeta = 14.3 at zeta = 0.07), and the result may still be
     transient. No warning for transient = 0 (a continued run) or zeta = 0."""
     n = TRANSIENT if transient == AUTO else int(transient)
     if n <= 0 or len(points) == 0:
         return
-    if isinstance(points, Points):
+    if hasattr(points, "field"):  # a Points batch (or sweeps.Varied)
         Om, zeta = points.field("Omega"), points.field("zeta")
     else:
         Om = np.array([p.Omega for p in points], dtype=float)
@@ -245,10 +252,11 @@ def check_transient(points, transient, stacklevel=3):
         i = int(np.argmax(np.where(short, need / tau, 0.0)))
         warnings.warn(f"the transient of {n} mesh periods covers only {tau[i]:.3g} tau units at Omega="
                       f"{Om[i]:.4g} (zeta={zeta[i]:.4g}: {TRANSIENT_DAMPING_TIMES:g} damping time constants 1/zeta "
-                      f"are {need[i]:.3g} tau){'' if short.sum() == 1 else f'; {int(short.sum())} points are affected'}: "
+                      f"are {need[i]:.3g} tau)"
+                      f"{'' if short.sum() == 1 else f'; {int(short.sum())} points are affected'}: "
                       f"the result may still be transient, use a transient of at least "
                       f"{int(np.ceil(np.max(need[short] / (2 * np.pi / Om[short]))))} periods",
-                      UserWarning, stacklevel=stacklevel)
+                      ShortTransientWarning, stacklevel=stacklevel)
 
 
 def check_state(x0, v0):

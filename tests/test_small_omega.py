@@ -57,7 +57,7 @@ def test_state_at_small_omega_is_not_diverged():
 
 
 def test_short_transient_at_large_omega_is_warned_about():
-    with pytest.warns(UserWarning, match=r"covers only 3\.1\d* tau units at Omega=999"):
+    with pytest.warns(engine.ShortTransientWarning, match=r"covers only 3\.1\d* tau units at Omega=999"):
         engine.run_batch([LIGHT.replace(Omega=999.0)], [0.0], [0.0], transient=500, periods=2)
     with pytest.warns(UserWarning, match="tau units"):
         gl.sweep(LIGHT, "Omega", [1.0, 500.0], transient="auto", periods=2, progress=False)

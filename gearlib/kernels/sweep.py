@@ -164,7 +164,8 @@ def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, 
 def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, False, False)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb,
+                          False, False)
     return anyc
 
 
