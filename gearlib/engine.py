@@ -21,6 +21,7 @@ import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 from . import kernels as _k
@@ -28,7 +29,8 @@ from .model import FLOAT_FIELDS, Params, coefficients
 from .validate import choice, integer, number, numbers
 
 __all__ = ["STEPS_PER_PERIOD", "TRANSIENT", "PERIODS", "LLE_TRANSIENT", "LLE_PERIODS", "START_MODES",
-           "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES", "Points",
+           "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES",
+           "ShortTransientWarning", "Points",
            "step_tables", "steps_for", "point_arrays", "groups", "step_groups", "run_batch", "run",
            "auto_transient", "check_transient", "transient_arg", "lyapunov_many", "largest_lyapunov", "monodromy",
            "check_state"]
@@ -69,6 +71,11 @@ PROGRESS_BATCH = 512
 PROGRESS_AFTER_S = 3.0
 #: ... from this rough cost of one RK4 point-step on one core [s] (for the estimate only).
 STEP_COST_S = 6e-9
+
+
+class ShortTransientWarning(UserWarning):
+    """The transient covers fewer than TRANSIENT_DAMPING_TIMES damping time constants 1/zeta
+    (``check_transient``)."""
 
 
 @dataclass(frozen=True)
@@ -177,19 +184,27 @@ def _max_step(breakpoints, steps_per_period):
 def steps_for(breakpoints, T, steps_per_period: int = STEPS_PER_PERIOD):
     """steps_for(breakpoints, T, steps_per_period=256) -> int array: the steps per mesh period of each
     mesh period T (tau): steps_per_period times the smallest power of two 2^k for which the longest step of
-    the phase grid is at most H_MAX in tau (k = 0 at the paper's Omega >= 0.05)."""
+    the phase grid is at most H_MAX in tau (k = 0 at the paper's Omega >= 0.05). A period that would need
+    more than MAX_STEPS_PER_PERIOD (Omega below ~1.2e-5) keeps steps_per_period, with a UserWarning: its
+    run diverges or is inaccurate as before the bound."""
     T = np.atleast_1d(np.asarray(T, dtype=float))
     bp = tuple(float(u) for u in breakpoints)
-    out = np.empty(T.size, dtype=np.int64)
+    S0 = int(steps_per_period)
+    out = np.full(T.size, S0, dtype=np.int64)
+    too_long = []
     for i, t in enumerate(T):
-        S = int(steps_per_period)
-        while _max_step(bp, S) * t > H_MAX:
-            if 2 * S > MAX_STEPS_PER_PERIOD:
-                raise ValueError(f"Omega={2 * np.pi / t!r} is out of range: it needs more than "
-                                 f"{MAX_STEPS_PER_PERIOD} steps per mesh period to keep the step below "
-                                 f"H_MAX={H_MAX} (allowed Omega > {2 * np.pi / (MAX_STEPS_PER_PERIOD * H_MAX):.2g})")
+        S = S0
+        while _max_step(bp, S) * t > H_MAX and 2 * S <= MAX_STEPS_PER_PERIOD:
             S *= 2
-        out[i] = S
+        if _max_step(bp, S) * t > H_MAX:
+            too_long.append(t)
+        else:
+            out[i] = S
+    if too_long:
+        warnings.warn(f"Omega={2 * np.pi / max(too_long):.3g}{' and others' if len(too_long) > 1 else ''} needs more "
+                      f"than {MAX_STEPS_PER_PERIOD} steps per mesh period to keep the step below H_MAX={H_MAX} "
+                      f"(Omega > {2 * np.pi / (MAX_STEPS_PER_PERIOD * H_MAX):.2g}): it runs with {S0} steps per period "
+                      f"and may diverge", UserWarning, stacklevel=3)
     return out
 
 
@@ -216,15 +231,16 @@ def transient_arg(transient, name="transient"):
 
 
 def check_transient(points, transient, stacklevel=3):
-    """check_transient(points, transient) -> None: a UserWarning when the transient (mesh periods; for
-    "auto" its maximum TRANSIENT) covers fewer than TRANSIENT_DAMPING_TIMES damping time constants 1/zeta
+    """check_transient(points, transient) -> None: a ShortTransientWarning (a UserWarning) when the
+    transient (mesh periods; for "auto" its maximum TRANSIENT) covers fewer than TRANSIENT_DAMPING_TIMES
+    damping time constants 1/zeta
     of some point (in tau: transient 2 pi/Omega): at large Omega the default 500 periods are a few tau
     units only (Omega = 999: 3.1 tau, against 1/zeta = 14.3 at zeta = 0.07), and the result may still be
     transient. No warning for transient = 0 (a continued run) or zeta = 0."""
     n = TRANSIENT if transient == AUTO else int(transient)
     if n <= 0 or len(points) == 0:
         return
-    if isinstance(points, Points):
+    if hasattr(points, "field"):  # a Points batch (or sweeps.Varied)
         Om, zeta = points.field("Omega"), points.field("zeta")
     else:
         Om = np.array([p.Omega for p in points], dtype=float)
@@ -236,10 +252,11 @@ def check_transient(points, transient, stacklevel=3):
         i = int(np.argmax(np.where(short, need / tau, 0.0)))
         warnings.warn(f"the transient of {n} mesh periods covers only {tau[i]:.3g} tau units at Omega="
                       f"{Om[i]:.4g} (zeta={zeta[i]:.4g}: {TRANSIENT_DAMPING_TIMES:g} damping time constants 1/zeta "
-                      f"are {need[i]:.3g} tau){'' if short.sum() == 1 else f'; {int(short.sum())} points are affected'}: "
+                      f"are {need[i]:.3g} tau)"
+                      f"{'' if short.sum() == 1 else f'; {int(short.sum())} points are affected'}: "
                       f"the result may still be transient, use a transient of at least "
                       f"{int(np.ceil(np.max(need[short] / (2 * np.pi / Om[short]))))} periods",
-                      UserWarning, stacklevel=stacklevel)
+                      ShortTransientWarning, stacklevel=stacklevel)
 
 
 def check_state(x0, v0):
@@ -261,10 +278,11 @@ def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
          "status": np.empty(n, np.int64), "final": np.empty((n, 2)), "series_X": np.full((n, nsq), np.nan),
          "series_V": np.full((n, nsq), np.nan), "strobe_X": np.empty((n, n_trans if strobe else 0)),
          "strobe_V": np.empty((n, n_trans if strobe else 0)), "redo": np.empty((n, 3), np.int64)}
-    _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
-                  b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
-                  r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"], r["series_X"],
-                  r["series_V"], r["strobe_X"], r["strobe_V"], r["redo"], _k.chunk_size(n, _k.numba_threads()))
+    with numba.parallel_chunksize(1):  # chunks handed out one at a time: their costs differ (crossings)
+        _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
+                      b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
+                      r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"], r["series_X"],
+                      r["series_V"], r["strobe_X"], r["strobe_V"], r["redo"], _k.chunk_size(n, _k.numba_threads()))
     return r
 
 

@@ -271,6 +271,7 @@ def test_short_record_warns():
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
+        warnings.simplefilter("ignore", gl.engine.ShortTransientWarning)  # 1 transient period: warned about too
         gl.sweep(P, "Omega", [1.0], transient=1, periods=128, progress=False)
 
 

@@ -16,6 +16,7 @@ from ..engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT
 from ..sweeps import KEEP_MODES, SWEEPABLE, ShortRecordWarning, short_record_message, sweep
 from . import CLIError
 from .options import add_param_options, add_run_options, params_from_args, run_long
+from .state import transient_option
 
 ORDER = 30
 
@@ -75,7 +76,9 @@ def register(subparsers) -> None:
     p.add_argument("--start", type=float, required=True, help="first value")
     p.add_argument("--stop", type=float, required=True, help="last value")
     p.add_argument("--num", type=int, default=1000, help="number of values (default 1000)")
-    p.add_argument("--transient", type=int, default=TRANSIENT, help=f"transient mesh periods (default {TRANSIENT})")
+    p.add_argument("--transient", type=transient_option, default=TRANSIENT,
+                   help=f"transient mesh periods, or 'auto': each point until its Poincare points have converged "
+                        f"to a periodic orbit, at most {TRANSIENT} (default {TRANSIENT})")
     p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS}; "
                    "below 128 = 2 x the longest period the classifier looks for, labels are unreliable)")
     p.add_argument("--record", type=int, help="renamed: use --periods")
