@@ -29,14 +29,20 @@ from . import stiffness as _stiffness
 from .geometry import GearPair, paper_gear
 from .validate import choice, number
 
-__all__ = ["Params", "paper_params", "DAMPING_MODELS", "PAPER_LOADS", "backlash", "coefficients",
+__all__ = ["Params", "paper_params", "DAMPING_MODELS", "PAPER_LOADS", "HEAVY_LOAD_READINGS", "backlash", "coefficients",
            "forcing", "rhs", "dynamic_load", "phase_of"]
 
 DAMPING_MODELS = ("mean", "paper", "constant")
 
-#: The paper's load cases: only Fm/Fa is printed (0.5 light, 2 heavy). Fm = 0.1 is the scale the
-#: parameter identification (notebooks/01_validation.ipynb, docs/model.md) found best supported.
-PAPER_LOADS = {"light": {"Fm": 0.1, "Fa": 0.2}, "heavy": {"Fm": 0.1, "Fa": 0.05}}
+#: The two readings of the paper's heavy load (only Fm/Fa = 2 is printed; docs/identification.md, "Heavy
+#: load as a heavier load"): "heavier load", the gear's own transmission error Fa = e_r/b_n of the light load
+#: (0.2) with a four times larger mean force Fm = 0.4 (the default: the paper attributes the heavy-load
+#: behaviour to "the static meshing force" increasing); "smaller error", the light load's force Fm = 0.1
+#: with a four times smaller error Fa = 0.05 (gearlib's default before 0.2).
+HEAVY_LOAD_READINGS = {"heavier load": {"Fm": 0.4, "Fa": 0.2}, "smaller error": {"Fm": 0.1, "Fa": 0.05}}
+#: The paper's load cases: only Fm/Fa is printed (0.5 light, 2 heavy). Fm = 0.1 for the light load is the
+#: scale the parameter identification (notebooks/01_validation.ipynb, docs/identification.md) supports.
+PAPER_LOADS = {"light": {"Fm": 0.1, "Fa": 0.2}, "heavy": HEAVY_LOAD_READINGS["heavier load"]}
 
 #: Limits used by validation (allowed ranges quoted in error messages).
 MU_MAX = 1.0
@@ -177,9 +183,9 @@ def paper_params(load: str = "light", **changes) -> Params:
     """paper_params(load="light", **changes) -> Params
 
     The paper's set-up (Sec. 3.2): mu = 0.07, zeta = 0.07, b = 1, Omega = 1, Table 1 gear, with
-    Fm/Fa = 0.5 (light) or 2 (heavy). Only the ratio is printed; Fm = 0.1 (Fa = 0.2 light, 0.05 heavy) is the
-    scale the parameter identification supports (``docs/model.md``). ``changes`` are applied with
-    ``Params.replace``.
+    Fm/Fa = 0.5 (light) or 2 (heavy). Only the ratio is printed: light Fm = 0.1, Fa = 0.2 (the scale the
+    parameter identification supports), heavy Fm = 0.4, Fa = 0.2 (a heavier load on the same gear:
+    ``HEAVY_LOAD_READINGS``; docs/identification.md). ``changes`` are applied with ``Params.replace``.
     """
     choice("load", load, PAPER_LOADS, "paper load case")
     return Params(Omega=1.0, zeta=0.07, b=1.0, mu=0.07, **PAPER_LOADS[load]).replace(**changes)

@@ -1,8 +1,24 @@
-"""Shared pytest set-up: headless matplotlib (Agg) for every test."""
+"""Shared pytest set-up: headless matplotlib (Agg) for every test, and the quick scorecard's JSON object
+computed once per test session (the scorecard tests of several files read it)."""
+import json
 import os
+import subprocess
+import sys
+from functools import lru_cache
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
+
+
+@lru_cache(maxsize=None)
+def quick_scorecard_json(*options) -> dict:
+    """The object of ``python -m gearlib scorecard --quick --json *options``, computed in a subprocess with
+    the scorecard's disk cache off (from the code under test), once per session and option set."""
+    env = dict(os.environ, GEARLIB_NO_CACHE="1")
+    out = subprocess.run([sys.executable, "-m", "gearlib", "scorecard", "--quick", "--json", *options],
+                         capture_output=True, text=True, timeout=900, env=env)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)

@@ -17,27 +17,36 @@ ordered and clean (B04, B13, B19, O09 fail), a still-contracting record is label
 now matches: P3 converging; Z07, B11 move further from the paper: their P4 was a converging P2), the chaos
 bound uses the exponent's spread (Z14 matches on an 81-value scan at both resolutions).
 
+Re-pinned when the heavy load became the heavier-load reading (Fm 0.4, Fa 0.2; docs/identification.md,
+"Heavy load as a heavier load"): 44/61, Z14 newly mismatched (the heavier load's chaos at very low zeta lies
+at zeta = 0.0012-0.0016, below the table's 0.004-0.02).
+
 The cache is turned off so that the pin is computed from the code under test, not read back from a file;
-the quick scorecard takes about 10 s uncached on the 2-core machine (numba kernels already compiled; the
+the quick scorecard takes about 40 s uncached on the 2-core machine (numba kernels already compiled; the
 diagnosis runs every mismatch from other initial states, shifted values, a longer transient and other readings).
 """
 from gearlib import scorecard
 
+from conftest import quick_scorecard_json
+
 #: matched statements of the quick scorecard, out of all statements of paper_statements.csv
-MATCHED = 45
+MATCHED = 44
 #: ids of the statements the quick scorecard does not match
 MISMATCHED = {"B04", "B09", "B11", "B13", "B15", "B17", "B18", "B19", "O08", "O09", "O13", "O16", "O17", "Z07",
-              "Z08", "Z09"}
+              "Z08", "Z09", "Z14"}
 
 
-def test_quick_scorecard_is_pinned(monkeypatch):
-    monkeypatch.setenv("GEARLIB_NO_CACHE", "1")
-    rows = scorecard.evaluate(quick=True)
-    assert len(rows) == len(scorecard.load_statements())
-    matched, total = scorecard.score(rows)
-    mismatched = {r["id"] for r in scorecard.mismatches(rows)}
+def test_quick_scorecard_is_pinned():
+    """Through ``python -m gearlib scorecard --quick --json`` (``scorecard.evaluate(quick=True)`` with the
+    default set-up, cache off; the same object the evidence tests read, computed once per session)."""
+    obj = quick_scorecard_json()
+    rows = obj["statements"]
+    assert [r["id"] for r in rows] == [r["id"] for r in scorecard.load_statements()]
+    matched, total = obj["matched"], obj["total"]
+    mismatched = {r["id"] for r in rows if not r["match"]}
+    assert matched == sum(r["match"] for r in rows)
     assert (matched, mismatched) == (MATCHED, MISMATCHED), (
-        f"quick scorecard moved: {scorecard.summary(rows)}, mismatched {sorted(mismatched)}; "
+        f"quick scorecard moved: {matched}/{total}, mismatched {sorted(mismatched)}; "
         f"newly mismatched {sorted(mismatched - MISMATCHED)}, newly matched {sorted(MISMATCHED - mismatched)}. "
         "If the change is intended, re-pin MATCHED and MISMATCHED in the same commit.")
     assert matched + len(mismatched) == total

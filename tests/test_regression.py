@@ -45,8 +45,9 @@ ATTRACTORS = [
     ("light-Omega0.3-P1", gl.paper_params("light", Omega=0.3), [1.1565265787]),
     # light load, b-sweep at Omega = 1, b = 0.1: period 1 with double-sided impacts
     ("light-b0.1-P1", gl.paper_params("light", b=0.1), [-0.9888430211]),
-    # heavy load, Omega = 2.0: period 2, single-sided impacts
-    ("heavy-Omega2.0-P2", gl.paper_params("heavy", Omega=2.0), [0.9382773047, 1.1027776979]),
+    # heavy load (Fm 0.4, Fa 0.2: re-pinned when the heavy load became the heavier-load reading, 0.2.0),
+    # Omega = 2.0: period 2, single-sided impacts
+    ("heavy-Omega2.0-P2", gl.paper_params("heavy", Omega=2.0), [0.7531092190, 1.4111107917]),
 ]
 
 

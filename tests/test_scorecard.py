@@ -192,9 +192,9 @@ def test_block_exponents_are_aligned():
 
 def test_batch_exponent_has_its_spread():
     """A non-periodic point carries the exponent as the mean of LLE_BLOCKS blocks and its standard error;
-    the weakly chaotic heavy-load window (zeta = 0.0097-0.0102, exponents ~0.01) is chaos by the bound
-    LLE_CHAOS_FLOOR + 3 x error at both resolutions."""
-    spec = sc_batch.Spec(paper_params("heavy"), "zeta", 0.01)
+    the weakly chaotic window of the smaller-error heavy-load reading (zeta = 0.0097-0.0102, exponents
+    ~0.01) is chaos by the bound LLE_CHAOS_FLOOR + 3 x error at both resolutions."""
+    spec = sc_batch.Spec(paper_params("heavy", **sc.HEAVY_LOADS["smaller error"]), "zeta", 0.01)
     for res in (sc.QUICK, sc.PUBLICATION):
         b = sc_batch.Batch(res)
         key = b.want(spec)
@@ -313,7 +313,9 @@ def test_cache_round_trip_and_key(monkeypatch, tmp_path):
 def test_reading_setup_keeps_the_force_ratio():
     s = sc.reading_setup(damping="constant", stiffness="rectangular", Fm=0.12, phi=1.0)
     light, heavy = s("light"), s("heavy", Omega=1.5)
-    assert light.Fm == 0.12 and light.Fa == pytest.approx(0.24) and heavy.Fa == pytest.approx(0.06)
+    # a load scale: light Fm/Fa = 0.5, heavy (the heavier-load reading) 4x the force, the same error
+    assert light.Fm == 0.12 and light.Fa == pytest.approx(0.24)
+    assert heavy.Fm == pytest.approx(0.48) and heavy.Fa == pytest.approx(0.24) and heavy.Fm / heavy.Fa == 2
     assert heavy.Omega == 1.5 and light.damping == "constant" and light.stiffness == "rectangular"
     assert light.phi == 1.0
     assert sc.reading_setup()("light") == paper_params("light")
@@ -323,7 +325,9 @@ def test_reading_setup_keeps_the_force_ratio():
 
 def test_setup_of_fields_ratio_and_changes():
     s = sc.setup_of(friction="ref29", Fm=0.12)
-    assert s("heavy").Fa == 0.12 / 2.0 and s("light").Fa == 0.12 / 0.5 and s("light").friction == "ref29"
+    assert s("heavy").Fa == pytest.approx(0.24) and s("light").Fa == 0.12 / 0.5 and s("light").friction == "ref29"
+    small = sc.setup_of(heavy="smaller error", Fm=0.12)("heavy")   # the other reading, scaled alike
+    assert small.Fm == pytest.approx(0.12) and small.Fa == pytest.approx(0.06)
     assert s("light", friction="none", mu=0.0).friction == "none"   # the Fig. 5 variants override the reading
     assert sc.setup_of(Fm=0.12, Fa=0.3)("heavy").Fa == 0.3
     assert sc.setup_of()("heavy") == paper_params("heavy")

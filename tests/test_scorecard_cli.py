@@ -62,7 +62,7 @@ def test_json_shape_and_every_key(small_table, capsys):
 
 def test_reading_options_change_every_statement(small_table, capsys):
     obj, _ = _json(capsys, "--Fm", "0.12", "--damping", "paper", "--friction", "ref29", "--load", "heavy")
-    assert obj["reading"] == {"Fm": 0.12, "Fa": 0.06, "friction": "ref29", "damping": "paper"}
+    assert obj["reading"] == pytest.approx({"Fm": 0.48, "Fa": 0.24, "friction": "ref29", "damping": "paper"})
     obj_light, _ = _json(capsys, "--Fm", "0.12", "--Fa", "0.3")
     assert obj_light["reading"] == {"Fm": 0.12, "Fa": 0.3}
     rows = sc.evaluate(sc.setup_of(Fm=0.12, damping="paper", friction="ref29"), resolution=TINY)
@@ -91,12 +91,14 @@ def test_bad_option_value_is_one_error_line(args, field):
 
 
 def test_heavy_load_reading_option(small_table, capsys):
-    obj, _ = _json(capsys, "--heavy-load", "heavier-load", "--load", "heavy")
-    assert obj["reading"] == {"Fm": 0.4, "Fa": 0.2}
-    rows = sc.evaluate(sc.setup_of(heavy="heavier load"), resolution=TINY)
+    obj, _ = _json(capsys, "--heavy-load", "smaller-error", "--load", "heavy")
+    assert obj["reading"] == {"Fm": 0.1, "Fa": 0.05}    # differs from paper_params("heavy"): Fm 0.4, Fa 0.2
+    rows = sc.evaluate(sc.setup_of(heavy="smaller error"), resolution=TINY)
     assert [s["computed"] for s in obj["statements"]] == [r["computed"] for r in rows]
-    light, _ = _json(capsys, "--heavy-load", "heavier-load")          # the light load is not changed
+    default, _ = _json(capsys, "--heavy-load", "heavier-load", "--load", "heavy")   # the default reading
+    assert default["reading"] == {}
+    light, _ = _json(capsys, "--heavy-load", "smaller-error")          # the light load is not changed
     assert light["reading"] == {}
-    assert sc.setup_of(heavy="heavier load")("light") == sc.setup_of()("light")
+    assert sc.setup_of(heavy="smaller error")("light") == sc.setup_of()("light")
     with pytest.raises(ValueError, match="heavy='lighter'"):
         sc.setup_of(heavy="lighter")

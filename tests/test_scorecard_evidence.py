@@ -11,16 +11,12 @@ from gearlib import scorecard as sc
 from gearlib.cli import main
 from gearlib.cli.scorecard import STATEMENT_KEYS, state_command
 
+from conftest import quick_scorecard_json
+
 
 @pytest.fixture(scope="module", params=[(), ("--friction", "dissipative")], ids=["paper-sign", "dissipative"])
 def quick_json(request):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARLIB_NO_CACHE", "1")
-    out = subprocess.run([sys.executable, "-m", "gearlib", "scorecard", "--quick", "--json", *request.param],
-                         capture_output=True, text=True, timeout=600)
-    mp.undo()
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
+    return quick_scorecard_json(*request.param)
 
 
 def test_every_mismatch_has_a_cause(quick_json):

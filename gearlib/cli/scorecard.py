@@ -2,8 +2,8 @@
 
 Without options the set-up is ``paper_params`` (the statements' own loads and section set-ups); every
 reading option changes the set-up of every statement (``scorecard.setup_of``): ``--friction ref29``,
-``--damping paper``, ``--stiffness rectangular``, ``--Fm 0.12`` (Fa then follows the printed ratio
-Fm/Fa = 0.5 light, 2 heavy, unless ``--Fa`` is given), ... ``--load`` only picks the load case whose values
+``--damping paper``, ``--stiffness rectangular``, ``--Fm 0.12`` (a load scale: the light load's Fm, with
+Fa = 2 Fm, and the heavy load's reading scaled alike, unless ``--Fa`` is given), ... ``--load`` only picks the load case whose values
 the ``reading`` of ``--json`` lists. Output: the report text (markdown), or with ``--json`` one JSON object
 (``scorecard_json``). Progress goes to stderr, nothing but the report or the object to stdout.
 """
@@ -75,7 +75,8 @@ def _setup_text(fields):
     given = ", ".join(f"{k}={v!r}" if k != "heavy_load" else
                       f"the heavy load read as the {v} ({', '.join(f'{a}={b}' for a, b in HEAVY_LOADS[v].items())})"
                       for k, v in fields.items())
-    ratio = " (Fa follows the printed Fm/Fa: 0.5 light, 2 heavy)" if "Fm" in fields and "Fa" not in fields else ""
+    ratio = (" (a load scale: light Fm/Fa = 0.5, the heavy reading scaled alike)" if "Fm" in fields
+             and "Fa" not in fields else "")
     return f"paper_params(load) with {given}{ratio}"
 
 
@@ -108,11 +109,12 @@ def register(subparsers) -> None:
         "scorecard", help="check every state the paper's text states (reproduction scorecard)",
         description="Evaluate the statement table (gearlib/data/paper_statements.csv) and print the report, or "
                     "one JSON object with --json. A given parameter or model option changes the set-up of every "
-                    "statement (with --Fm and no --Fa, Fa follows the printed ratio Fm/Fa = 0.5 light, 2 heavy); "
+                    "statement (with --Fm and no --Fa, --Fm is a load scale: the light load's Fm with Fa = 2 Fm, the "
+                    "heavy load's reading scaled by the same factor); "
                     "--load only picks the load whose values the JSON 'reading' lists.")
     add_param_options(p)
     p.add_argument("--heavy-load", choices=tuple(HEAVY_CHOICES), default=None,
-                   help="reading of the heavy load (only Fm/Fa = 2 is printed; default: paper_params('heavy')): "
+                   help="reading of the heavy load (only Fm/Fa = 2 is printed; default heavier-load = paper_params('heavy')): "
                         "smaller-error = Fm 0.1, Fa 0.05 (the light load's force, a 4x smaller error), heavier-load "
                         "= Fm 0.4, Fa 0.2 (the light load's error, a 4x larger force); scorecard.HEAVY_LOADS, "
                         "applied to the heavy load only, after the other options")

@@ -41,21 +41,25 @@ _PHI_TEXT = {"0": 0.0, "pi/2": 0.5 * math.pi, "pi": math.pi, "3pi/2": 1.5 * math
 def setup_of(heavy=None, **fields):
     """setup_of(heavy=None, **fields) -> setup(load, **changes)
 
-    ``paper_params(load)`` with ``fields`` (any Params fields) replaced, then, under the heavy load, the
-    fields of ``heavy`` (a dict, or a name of ``HEAVY_LOADS``: "smaller error", "heavier load"), then
-    ``changes``; given ``Fm`` but no ``Fa``,
-    Fa = Fm / (Fm/Fa) follows the printed ratio of the load. Both loads are built once here, so a bad value
-    raises ValueError (naming the field, the value and the range) at once."""
+    ``paper_params(load)`` with ``fields`` (any Params fields) replaced, the heavy load read as ``heavy`` (a
+    dict {Fm, Fa}, or a name of ``HEAVY_LOADS``: "heavier load", the default of ``model.PAPER_LOADS``, or
+    "smaller error"), then ``changes``. ``Fm`` without ``Fa`` is a load scale: the light load becomes
+    Fm, Fa = Fm / (Fm/Fa) (the printed ratio 0.5), and the heavy load its reading scaled by the same factor
+    Fm / 0.1 (so "heavier load" keeps the light load's Fa and four times its Fm at every scale). Both loads
+    are built once here, so a bad value raises ValueError (naming the field, the value and the range) at
+    once."""
     if isinstance(heavy, str):
         choice("heavy", heavy, HEAVY_LOADS, "heavy-load reading")
         heavy = HEAVY_LOADS[heavy]
     heavy = dict(heavy or {})
+    loads = dict(PAPER_LOADS, heavy=dict(PAPER_LOADS["heavy"], **heavy))
 
     def setup(load, **changes):
         f = dict(fields)
         if "Fm" in f and "Fa" not in f:
-            f["Fa"] = float(f["Fm"]) / FORCE_RATIO[load]
-        if load == "heavy":
+            scale = float(f["Fm"]) / PAPER_LOADS["light"]["Fm"]
+            f["Fm"], f["Fa"] = (scale * loads[load]["Fm"], scale * loads[load]["Fa"])
+        elif load == "heavy":
             f.update(heavy)
         p = paper_params(load).replace(**f) if f else paper_params(load)
         return p.replace(**changes) if changes else p
@@ -71,7 +75,7 @@ def reading_setup(damping="mean", stiffness="potential-energy", Fm=0.1, phi=0.0,
     -> setup(load, **changes)
 
     A set-up function for ``evaluate``: ``paper_params(load)`` with the given damping reading, stiffness
-    model, mean load Fm (Fa = Fm / (Fm/Fa), the printed ratio 0.5 light, 2 heavy), excitation phase and,
+    model, load scale Fm (the light load's mean force; ``setup_of``), excitation phase and,
     unless None, the gear's bore ratio (``paper_gear().replace(bore_ratio=...)``; it changes the shape of
     the potential-energy pair stiffness). ``setup.reading`` holds the reading."""
     choice("damping", damping, DAMPING_MODELS, "damping reading")

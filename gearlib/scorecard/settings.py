@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from ..model import HEAVY_LOAD_READINGS
 from ..validate import choice
 
 __all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
@@ -157,7 +158,5 @@ JUMP_TOLERANCE = 0.05
 JUMP_FACTOR = 10.0
 JUMP_MIN_STEP = 0.2
 
-#: Readings of the heavy load (only Fm/Fa = 2 is printed; docs/identification.md): ``"smaller error"``, the light
-#: load's mean force Fm = 0.1 with a four times smaller transmission error Fa = 0.05; ``"heavier load"``, the
-#: gear's own error Fa = e_r/b_n of the light load (0.2) with a four times larger mean force Fm = 0.4.
-HEAVY_LOADS = {"smaller error": {"Fm": 0.1, "Fa": 0.05}, "heavier load": {"Fm": 0.4, "Fa": 0.2}}
+#: Readings of the heavy load (``model.HEAVY_LOAD_READINGS``; docs/identification.md).
+HEAVY_LOADS = HEAVY_LOAD_READINGS
