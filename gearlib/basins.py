@@ -28,7 +28,7 @@ from . import engine as _engine
 from . import executor as _executor
 from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period
 from .kernels import DIVERGENCE_LIMIT, numba_threads
-from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, TRANSIENT, Points
+from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, Points
 from .model import Params
 from .validate import integer, number
 

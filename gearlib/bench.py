@@ -15,7 +15,12 @@ repetitions; ``--quick`` takes fewer repetitions of the same diagrams):
     heavy-load diagrams (``auto_speedup_*`` = fixed / auto time, ``auto_labels_equal_*`` = points with the
     same ``analysis.sweep_labels`` label and impact state as the fixed transient);
 (c) ratios: per trajectory-period against solve_ivp, per diagram against the uniform RK4;
-(d) RK4 steps per second per core and GFLOP/s of (b): FLOPS_PER_POINT_STEP x point-steps / sweep time.
+(d) RK4 steps per second per core and GFLOP/s of (b): FLOPS_PER_POINT_STEP x point-steps / sweep time;
+(e) ``map_200x200_s``: a 200 x 200 motion map (``maps.benchmark_map``: Omega x zeta, 500 + 200 periods per
+    cell and the exponent of every cell), once (``maps=False`` skips it);
+(f) the long-run figures of ``bench_runs``: ``store_overhead`` (a checkpoint store on the 1000-point sweep)
+    and ``dask_speedup_2_workers`` (``runs=False`` skips them);
+(g) ``explore_update_ms``: the compute of one explorer update (``explore=False`` skips it).
 Errors are the largest Poincare-point difference divided by the orbit size (x_max - x_min).
 """
 from __future__ import annotations
@@ -66,8 +71,8 @@ def _labels_equal(a, b):
     return int(np.sum((la.label.values == lb.label.values) & (la.impact.values == lb.impact.values)))
 
 
-def run(quick: bool = False, explore: bool = True) -> dict:
-    """run(quick=False, explore=True) -> dict of measurements (see the module docstring)."""
+def run(quick: bool = False, explore: bool = True, maps: bool = True, runs: bool = True) -> dict:
+    """run(quick=False, explore=True, maps=True, runs=True) -> dict of measurements (module docstring)."""
     reps = 3 if quick else 7
     omegas = BENCH_OMEGAS[:2] if quick else BENCH_OMEGAS
     light, heavy = paper_params("light"), paper_params("heavy")
@@ -146,12 +151,20 @@ def run(quick: bool = False, explore: bool = True) -> dict:
     out["steps_per_s_per_core"] = steps * SWEEP_STEPS / out["sweep_1000_s"] / out["threads"]
     out["flops_per_point_step"] = FLOPS_PER_POINT_STEP
     out["gflops"] = FLOPS_PER_POINT_STEP * steps * SWEEP_STEPS / out["sweep_1000_s"] / 1e9
+    if maps:
+        from .maps import benchmark_map
+        benchmark_map(10)  # compile / load the map's kernels first
+        t0 = time.perf_counter()
+        benchmark_map(200)
+        out["map_200x200_s"] = time.perf_counter() - t0
+    if runs:
+        from . import bench_runs  # (it reads this module's sweep settings)
+        out["runs"] = bench_runs.run(quick)
+        out["store_overhead"] = out["runs"]["store_overhead"]
+        out["dask_speedup_2_workers"] = out["runs"]["dask_speedup_2_workers"]
     if explore:
-        try:
-            from .explore import measure_update_ms
-            out["explore_update_ms"] = float(measure_update_ms(n=3 if quick else 7))
-        except ImportError:  # pragma: no cover - explorer not installed
-            out["explore_update_ms"] = None
+        from .explore import measure_update_ms
+        out["explore_update_ms"] = float(measure_update_ms(n=3 if quick else 7))
     return out
 
 
@@ -181,8 +194,14 @@ def format_report(r: dict) -> str:
         lines.append(f"    Omega={t['Omega']}: solve_ivp {t['solve_ivp_s_per_period'] * 1e3:.3f} ms/period, "
                      f"error {t['solve_ivp_error']:.2e}; uniform RK4 error {t['plain_rk4_error']:.2e}; "
                      f"fast error {t['fast_error']:.2e}")
+    if "map_200x200_s" in r:
+        lines.append(f"(e) 200 x 200 motion map (Omega x zeta, 500 + 200 periods and the exponent per cell): "
+                     f"{r['map_200x200_s']:.1f} s")
+    if "runs" in r:
+        from . import bench_runs
+        lines.append("(f) " + bench_runs.format_report(r["runs"]).replace("\n", "\n    "))
     if r.get("explore_update_ms") is not None:
-        lines.append(f"explorer update (compute): median {r['explore_update_ms']:.1f} ms")
+        lines.append(f"(g) explorer update (compute): median {r['explore_update_ms']:.1f} ms")
     return "\n".join(lines)
 
 

@@ -1,9 +1,9 @@
 """The engine: many parameter points turned into calls of the compiled kernels (``gearlib.kernels``).
 
-Everything that integrates more than one point goes through here: ``run_batch`` (Poincare points, extremes,
-status, final state and optional series of every point), ``lyapunov_many`` / ``largest_lyapunov`` (the
-largest Lyapunov exponent) and ``run`` (a whole set of points with a start mode and an optional progress
-bar). Points that share a gear, stiffness, friction and damping model and mu share one set of coefficient
+Everything that integrates a batch of points goes through here: ``run_batch`` (Poincare points, extremes,
+status, final state and optional series of every point; ``transient="auto"``), ``lyapunov_many`` /
+``largest_lyapunov`` (the largest Lyapunov exponent) and ``monodromy`` (the stroboscopic map's Jacobian).
+Long runs split their points into chunks of such batches (``gearlib.executor``). Points that share a gear, stiffness, friction and damping model and mu share one set of coefficient
 tables (``step_tables``, cached) and run in one parallel kernel call; the other fields (``POINT_FIELDS``)
 are per-point arrays (``point_arrays``).
 
@@ -16,7 +16,6 @@ the batching, chunking or thread count, so results are bit-identical.
 """
 from __future__ import annotations
 
-import time
 import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -31,7 +30,7 @@ from .validate import choice, integer, number, numbers
 __all__ = ["STEPS_PER_PERIOD", "TRANSIENT", "PERIODS", "LLE_TRANSIENT", "LLE_PERIODS", "START_MODES",
            "POINT_FIELDS", "TABLE_FIELDS", "H_MAX", "AUTO", "AUTO_BLOCK", "TRANSIENT_DAMPING_TIMES",
            "ShortTransientWarning", "Points",
-           "step_tables", "steps_for", "point_arrays", "groups", "step_groups", "run_batch", "run",
+           "step_tables", "steps_for", "point_arrays", "groups", "step_groups", "run_batch",
            "auto_transient", "check_transient", "transient_arg", "lyapunov_many", "largest_lyapunov", "monodromy",
            "check_state"]
 
@@ -60,16 +59,12 @@ TRANSIENT_DAMPING_TIMES = 5.0
 #: Largest Lyapunov exponent: default transient and averaging periods.
 LLE_TRANSIENT = 200
 LLE_PERIODS = 600
-#: How the initial state of each point is chosen (``run``).
+#: How the initial state of each point of a sweep is chosen (``sweeps.sweep``, ``executor.run`` orders).
 START_MODES = ("zero", "continue-forward", "continue-backward")
 #: Fields read per point by the kernels; the others (``TABLE_FIELDS``) select the coefficient tables.
 POINT_FIELDS = ("Omega", "zeta", "b", "Fm", "Fa", "phi")
 TABLE_FIELDS = ("gear", "stiffness", "friction", "damping", "mu")
-#: Points per kernel call when a progress bar is shown.
-PROGRESS_BATCH = 512
-#: Show a progress bar when a run is estimated to take longer than this [s] ...
-PROGRESS_AFTER_S = 3.0
-#: ... from this rough cost of one RK4 point-step on one core [s] (for the estimate only).
+#: Rough cost of one RK4 point-step on one core [s], for run-time estimates (chunk sizes, progress).
 STEP_COST_S = 6e-9
 
 
@@ -405,69 +400,6 @@ def auto_transient(points, x0, v0, *, max_transient: int = TRANSIENT,
     for pts, idx, S in step_groups(points, steps_per_period):
         out[idx] = _auto(pts, x0[idx], v0[idx], S, int(max_transient))[2]
     return out
-
-
-def _merge(parts, P, like):
-    out = {k: np.empty((P,) + v.shape[1:], v.dtype) for k, v in like.items()}
-    for sl, r in parts:
-        for k in out:
-            out[k][sl] = r[k]
-    return out
-
-
-def run(points, x0=0.0, v0=0.0, *, transient=TRANSIENT, periods: int = PERIODS,
-        steps_per_period: int = STEPS_PER_PERIOD, start: str = "zero", samples_per_period: int = 4,
-        series_periods: int = 0, progress=None) -> dict:
-    """run(points, x0=0.0, v0=0.0, *, transient=500, periods=200, steps_per_period=256, start="zero",
-    samples_per_period=4, series_periods=0, progress=None) -> dict
-
-    ``run_batch`` over all points with a start mode: "zero" (every point from (x0, v0), in parallel),
-    "continue-forward" / "continue-backward" (each point from the previous point's final state, in order or
-    in reverse: path following through coexisting attractors; after a diverged point the path restarts
-    from (x0, v0)). ``transient``: mesh periods or "auto" (``run_batch``). ``progress``: None (a tqdm bar
-    when the run is estimated to take longer than PROGRESS_AFTER_S), True or False. Adds ``elapsed_s``
-    (the integration's wall time) to the result."""
-    choice("start", start, START_MODES, "start mode")
-    transient = transient_arg(transient)
-    check_transient(points, transient)
-    P = len(points)
-    n_tr = TRANSIENT if transient == AUTO else transient
-    est = P * (n_tr + periods) * steps_per_period * STEP_COST_S / max(1, _k.numba_threads())
-    bar = _progress_bar(P, progress if progress is not None else est > PROGRESS_AFTER_S)
-    kw = dict(transient=transient, periods=periods, steps_per_period=steps_per_period,
-              samples_per_period=samples_per_period, series_periods=series_periods, warn=False)
-    take = points.take if isinstance(points, Points) else (lambda sl: points[sl])
-    t0 = time.perf_counter()
-    parts = []
-    if start == "zero":
-        step = PROGRESS_BATCH if bar is not None else max(P, 1)
-        for lo in range(0, P, step):
-            sl = slice(lo, min(P, lo + step))
-            n = sl.stop - sl.start
-            parts.append((sl, run_batch(take(sl), np.full(n, x0), np.full(n, v0), **kw)))
-            if bar is not None:
-                bar.update(n)
-    else:
-        order = range(P) if start == "continue-forward" else range(P - 1, -1, -1)
-        x, v = float(x0), float(v0)
-        for i in order:
-            r = run_batch(take(slice(i, i + 1)), np.array([x]), np.array([v]), **kw)
-            parts.append((slice(i, i + 1), r))
-            x, v = r["final"][0] if r["status"][0] == 0 else (float(x0), float(v0))
-            if bar is not None:
-                bar.update(1)
-    if bar is not None:
-        bar.close()
-    res = _merge(parts, P, parts[0][1])
-    res["elapsed_s"] = time.perf_counter() - t0
-    return res
-
-
-def _progress_bar(total, show):
-    if not show:
-        return None
-    from tqdm.auto import tqdm
-    return tqdm(total=total, unit="pt", desc="sweep")
 
 
 # ----------------------------------------------------------------------------- Lyapunov exponent

@@ -60,6 +60,7 @@ import html
 import math
 import time
 import types
+import warnings
 
 import ipywidgets as widgets
 import matplotlib
@@ -74,7 +75,7 @@ from .integrate import simulate
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
 from .plots import _tail, poincare_markersize
 from .stiffness import STIFFNESS_MODELS
-from .sweeps import SWEEPABLE, sweep
+from .sweeps import SWEEPABLE, ShortRecordWarning, sweep
 
 __all__ = ["Explorer", "measure_update_ms", "SLIDERS", "BIFURCATION_RANGES", "LIVE_TRANSIENT",
            "LIVE_PERIODS", "LIVE_SAMPLES_PER_PERIOD", "LIVE_LLE_TRANSIENT", "LIVE_LLE_PERIODS"]
@@ -616,10 +617,13 @@ class Explorer:
         r.min, r.max = pmin, pmax
 
     def _sweep(self, params, name, values, x0, v0):
-        """The one sweep call of the explorer (fast kernel, every point from (x0, v0))."""
-        return sweep(params, name, values, transient=self.bifurcation_transient,
-                     periods=self.bifurcation_record,
-                     x0=x0, v0=v0, progress=False)
+        """The one sweep call of the explorer (fast kernel, every point from (x0, v0)). The diagram shows
+        Poincare points coloured by impact state, not motion labels, so its short record is not warned
+        about (``sweeps.ShortRecordWarning``)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ShortRecordWarning)
+            return sweep(params, name, values, transient=self.bifurcation_transient,
+                         periods=self.bifurcation_record, x0=x0, v0=v0, progress=False)
 
     def compute_bifurcation(self, param=None, lo=None, hi=None, points=None):
         """compute_bifurcation(param=None, lo=None, hi=None, points=None) -> xarray.Dataset or None

@@ -92,7 +92,7 @@ def _fast(params, transient, periods, x0, v0, Q, S):
     r = _engine.run_batch([params], [x0], [v0], transient=transient, periods=periods, steps_per_period=S,
                           samples_per_period=Q, series_periods=periods)
     return (r["poincare_X"][0], r["poincare_V"][0], r["extremes"][0], int(r["status"][0]), r["final"][0],
-            r["series_X"][0], r["series_V"][0])
+            r["series_X"][0], r["series_V"][0], int(r["steps_per_period"][0]))
 
 
 # ----------------------------------------------------------------------------- reference method
@@ -232,9 +232,9 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
         raise ValueError(f"periods*samples_per_period={periods * Q} is too large, allowed up to 5e7 samples")
     info = {}
     if method == "fast":
-        pX, pV, ext, status, fin, sX, sV = _fast(params, transient, periods, x0, v0, Q, S)
+        pX, pV, ext, status, fin, sX, sV, used = _fast(params, transient, periods, x0, v0, Q, S)
         xmin, xmax, fkmin, fkmax = ext
-        info["steps_per_period"] = S
+        info["steps_per_period"] = used   # S, or more at small Omega (the step bound in tau, docs/engine.md)
     else:
         rtol = number("rtol", rtol, 0, 1, lo_open=True, hi_open=True)
         atol = number("atol", atol, 0, 1, lo_open=True, hi_open=True)

@@ -140,7 +140,9 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     -> xarray.Dataset
 
     Motion class, largest Lyapunov exponent and impact state over the grid of two parameters ``x`` and
-    ``y`` (``axis`` specs: "Omega:0.2:2.2:200" or (name, values)), the other parameters from ``params``.
+    ``y`` (``axis`` specs: "Omega:0.2:2.2:200" or (name, values)), the other parameters from ``params``;
+    ``transient="auto"`` ends each cell's transient once its Poincare sequence has converged (at most
+    500 periods; ``engine.run_batch``).
     Dataset on dims (x name, y name): ``motion`` (the labels of ``state``: "P1", "chaos", "quasi-periodic",
     "diverged"), ``kind``, ``period`` (0 if none), ``lle`` (per unit tau), ``impact`` ("none",
     "single-sided", "double-sided", "n/a"), ``x_min``, ``x_max``, ``Fk_min``, ``Fk_max``, ``status``.
@@ -153,7 +155,7 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     (xn, xv), (yn, yv) = axis(x), axis(y)
     if xn == yn:
         raise ValueError(f"y={yn!r} must differ from x={xn!r}")
-    transient = integer("transient", transient, 0, 10**7)
+    transient = _engine.transient_arg(transient)
     periods = integer("periods", periods, 2, 10**6)
     lle_transient = integer("lle_transient", lle_transient, 0, 10**7)
     lle_periods = integer("lle_periods", lle_periods, 1, 10**7)
@@ -162,7 +164,8 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     pts = Points.of(params, **{xn: gx.ravel(), yn: gy.ravel()})
     settings = dict(x0=x0, v0=v0, transient=transient, periods=periods, lle_transient=lle_transient,
                     lle_periods=lle_periods, steps_per_period=steps_per_period)
-    cost = ((transient + periods + 2.5 * (lle_transient + lle_periods)) * steps_per_period * _engine.STEP_COST_S
+    n_trans = TRANSIENT if transient == _engine.AUTO else transient   # "auto": at most TRANSIENT periods
+    cost = ((n_trans + periods + 2.5 * (lle_transient + lle_periods)) * steps_per_period * _engine.STEP_COST_S
             / numba_threads())
     arguments = dict(params={k: v for k, v in params.as_dict().items() if k not in (xn, yn)}, x=xn, y=yn, **settings)
     build = lambda run: _dataset(params, pts, run, xn, xv, yn, yv, settings)  # noqa: E731

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from typing import Mapping, Sequence
+from typing import Mapping
 
 import numpy as np
 import matplotlib as mpl

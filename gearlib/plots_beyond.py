@@ -10,7 +10,6 @@ import re
 import matplotlib as mpl
 import numpy as np
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
 
 from . import plots
 from .plots import PARAM_SYMBOLS

@@ -61,7 +61,7 @@ sign_omegas = 41 if quick else 101               # Omega values of the friction-
 # %%
 gear = paper_gear()
 base = paper_params("light")
-res = scorecard.resolution(quick, range_points=points, record=periods, transient=transient,
+res = scorecard.resolution(quick, range_points=points, periods=periods, transient=transient,
                            steps_per_period=steps_per_period, ks_periods=ks_periods)
 print(f"resolution: {res}")
 print(f"default set-up: damping={base.damping!r}, stiffness={base.stiffness!r}, Fm={base.Fm}, "

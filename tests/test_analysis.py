@@ -4,7 +4,6 @@ import math
 import os
 import subprocess
 import sys
-import types
 from pathlib import Path
 from types import SimpleNamespace
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import gearlib as gl
-from gearlib import baselines, engine, model
+from gearlib import baselines, model
 from gearlib.engine import Points
 
 LIGHT = gl.paper_params("light")

@@ -61,7 +61,7 @@ def test_bench_keys(monkeypatch):
     monkeypatch.setattr(bench, "BENCH_TRANSIENT", 5)
     monkeypatch.setattr(bench, "BENCH_PERIODS", 4)
     monkeypatch.setattr(bench, "SWEEP_POINTS", 16)
-    r = bench.run(quick=True, explore=False)
+    r = bench.run(quick=True, explore=False, maps=False, runs=False)
     for k in ("ratio_vs_solve_ivp", "sweep_1000_s", "steps_per_s_per_core", "fast_error", "solve_ivp_error"):
         assert np.isfinite(r[k]) and r[k] > 0, k
     assert r["fast_error"] < r["solve_ivp_error"]  # fast RK4 at 256 steps beats RK45 at rtol 1e-6

@@ -21,7 +21,7 @@ from gearlib.scorecard import identification as sc_ident
 from gearlib.scorecard import statements as sc_stmt
 
 #: A small resolution: enough for robust states (P1 at Omega = 0.3) and fast.
-TINY = sc.Resolution(transient=200, record=128, steps_per_period=128, range_points=2, sweep_factor=1.0,
+TINY = sc.Resolution(transient=200, periods=128, steps_per_period=128, range_points=2, sweep_factor=1.0,
                      lle_periods=50, scan_points=5, range_scan=5, ks_periods=4)
 
 
@@ -148,7 +148,7 @@ def test_batch_deduplicates_and_groups_like_the_engine():
     assert len(b.pending) == 4 and keys[0] == keys[-1]
     b.run()
     params = [light.replace(Omega=1.5), heavy.replace(b=0.5), mu0, light.replace(zeta=0.15)]
-    ref = engine.run_batch(params, np.zeros(4), np.zeros(4), transient=TINY.transient, periods=TINY.record,
+    ref = engine.run_batch(params, np.zeros(4), np.zeros(4), transient=TINY.transient, periods=TINY.periods,
                            steps_per_period=TINY.steps_per_period)
     assert [(b.get(k).x_min, b.get(k).x_max) for k in keys[:4]] == [tuple(e) for e in ref["extremes"][:, :2]]
     assert b.get(keys[0]).label == "?" and b.get(keys[0]).impact == "single-sided"   # chaos: no period

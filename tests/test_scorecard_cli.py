@@ -14,7 +14,7 @@ from gearlib.cli import main
 from gearlib.cli.scorecard import STATEMENT_KEYS
 from gearlib.scorecard import statements as sc_stmt
 
-TINY = sc.Resolution(transient=200, record=128, steps_per_period=128, range_points=2, sweep_factor=1.0,
+TINY = sc.Resolution(transient=200, periods=128, steps_per_period=128, range_points=2, sweep_factor=1.0,
                      lle_periods=50, scan_points=5, range_scan=5, ks_periods=4)
 #: One statement of each kind, a point and a range, one a mismatch at TINY (O14: P5 at Omega = 1.2).
 IDS = ("V2", "O02", "O03", "O14", "Z04")

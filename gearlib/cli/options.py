@@ -8,12 +8,15 @@ Every parameter option defaults to ``paper_params(--load)`` (the value is filled
 """
 from __future__ import annotations
 
+import argparse
+
 import os
 import sys
 
 from ..model import DAMPING_MODELS, FLOAT_FIELDS, PAPER_LOADS, paper_params
 from ..friction import FRICTION_MODELS
 from ..stiffness import STIFFNESS_MODELS
+from ..engine import AUTO, transient_arg
 from ..validate import interval
 
 __all__ = ["PARAM_HELP", "MODEL_OPTIONS", "add_load_option", "add_param_options", "params_from_args",
@@ -163,3 +166,11 @@ def run_long(args, compute, report) -> int:
             lock.release()
         if code:
             _exit_code(code)
+
+
+def transient_option(text):
+    """argparse type of ``--transient``: an integer >= 0 or "auto"."""
+    try:
+        return transient_arg(text if text == AUTO else int(text))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"{text!r}: an integer >= 0 or {AUTO!r}") from e

@@ -8,22 +8,12 @@ import json
 
 import numpy as np
 
-import argparse
-
 from ..analysis import classify
 from ..engine import AUTO, PERIODS, STEPS_PER_PERIOD, TRANSIENT, auto_transient, transient_arg
 from ..integrate import METHODS, simulate
-from .options import add_param_options, params_from_args
+from .options import add_param_options, params_from_args, transient_option
 
 ORDER = 20
-
-
-def transient_option(text):
-    """argparse type of ``--transient``: an integer >= 0 or "auto"."""
-    try:
-        return transient_arg(text if text == AUTO else int(text))
-    except ValueError as e:
-        raise argparse.ArgumentTypeError(f"{text!r}: an integer >= 0 or {AUTO!r}") from e
 
 
 def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0=0.0, v0=0.0,

@@ -15,8 +15,7 @@ import numpy as np
 from ..engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT
 from ..sweeps import KEEP_MODES, SWEEPABLE, ShortRecordWarning, short_record_message, sweep
 from . import CLIError
-from .options import add_param_options, add_run_options, params_from_args, run_long
-from .state import transient_option
+from .options import add_param_options, add_run_options, params_from_args, run_long, transient_option
 
 ORDER = 30
 

@@ -8,7 +8,7 @@ resolution (``Resolution.numerics``): gearlib's engine (``engine.run_batch``) by
 baselines (``gearlib.baselines``).
 
 The state of a point, from its initial state (the paper's X = X' = 0 unless the diagnosis asks for
-another): Poincare points over ``record`` periods after ``transient`` periods; for a point whose motion is
+another): Poincare points over ``periods`` periods after ``transient`` periods; for a point whose motion is
 needed and whose points do not repeat, the largest Lyapunov exponent from the final state, as the mean of
 ``LLE_BLOCKS`` consecutive blocks of ``lle_periods / LLE_BLOCKS`` periods (each after ``LLE_ALIGN`` periods of
 tangent alignment), and its standard error (block spread / sqrt(blocks)); the label by ``analysis.decision`` (the one rule of ``classify`` and
@@ -252,14 +252,14 @@ class Batch:
         return lle, err
 
     def _classify(self, keys, X0, V0, need_motion):
-        """One pass from (X0, V0): ``transient`` periods, ``res.record`` recorded. Returns the states."""
+        """One pass from (X0, V0): ``transient`` periods, ``res.periods`` recorded. Returns the states."""
         res = self.res
         P = len(keys)
         tables = _points([k[0] for k in keys])
-        out = {"poincare_X": np.empty((P, res.record)), "poincare_V": np.empty((P, res.record)),
+        out = {"poincare_X": np.empty((P, res.periods)), "poincare_V": np.empty((P, res.periods)),
                "extremes": np.empty((P, 4)), "status": np.empty(P, np.int64), "final": np.empty((P, 2))}
         for pts, idx in tables:
-            r = integrate(pts, X0[idx], V0[idx], transient=res.transient, periods=res.record,
+            r = integrate(pts, X0[idx], V0[idx], transient=res.transient, periods=res.periods,
                           steps_per_period=res.steps_per_period, numerics=res.numerics)
             for name, a in out.items():
                 a[idx] = r[name]
@@ -274,14 +274,14 @@ class Batch:
             return self.sweeps[key]
         res = self.res
         P = len(specs)
-        out = {"poincare_X": np.empty((P, res.record)), "poincare_V": np.empty((P, res.record)),
+        out = {"poincare_X": np.empty((P, res.periods)), "poincare_V": np.empty((P, res.periods)),
                "extremes": np.empty((P, 4)), "status": np.empty(P, np.int64), "final": np.empty((P, 2))}
         starts = np.empty((P, 2))
         x, v = float(x0), float(v0)
         for i, spec in enumerate(specs):
             (pts, _), = _points([spec])
             starts[i] = (x, v)
-            r = integrate(pts, np.array([x]), np.array([v]), transient=res.transient, periods=res.record,
+            r = integrate(pts, np.array([x]), np.array([v]), transient=res.transient, periods=res.periods,
                           steps_per_period=res.steps_per_period, numerics=res.numerics)
             for name, a in out.items():
                 a[i] = r[name][0]

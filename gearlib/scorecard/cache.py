@@ -4,7 +4,7 @@
 set-up (``paper_params``, the whole table) are kept in ``CACHE_DIR`` as JSON. The key hashes every source
 file of gearlib (``.py`` and ``.csv``), the statement table read, the resolution used and whether causes were
 diagnosed, so any change recomputes. ``GEARLIB_NO_CACHE=1`` disables the cache. Every file is written to a
-temporary file beside the target and renamed into place (``write_text_atomic``): a reader never sees half a
+temporary file beside the target and renamed into place (``files.write_text``): a reader never sees half a
 file, and two processes writing the same entry do not collide.
 """
 from __future__ import annotations
@@ -12,34 +12,15 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import stat
-import tempfile
 from pathlib import Path
 
-__all__ = ["CACHE_DIR", "cache_key", "load", "store", "write_text_atomic"]
+from .. import files
+
+__all__ = ["CACHE_DIR", "cache_key", "load", "store"]
 
 #: Folder of the cached rows (``build/cache`` of the source tree).
 CACHE_DIR = Path(__file__).resolve().parents[2] / "build" / "cache"
 _PACKAGE = Path(__file__).resolve().parents[1]
-
-
-def write_text_atomic(path, text) -> None:
-    """write_text_atomic(path, text): write ``text`` (UTF-8) to a temporary file in the folder of ``path``,
-    then rename it to ``path`` (``os.replace``: atomic on one file system); the permissions of the file it
-    replaces, else rw-r--r--."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, stat.S_IMODE(path.stat().st_mode) if path.exists() else 0o644)   # mkstemp makes 0600
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def cache_key(res, diagnose, table) -> str | None:
@@ -77,6 +58,6 @@ def store(key, rows) -> None:
         return
     try:
         CACHE_DIR.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(_path(key), json.dumps(rows))
+        files.write_text(_path(key), json.dumps(rows))
     except OSError:
         pass

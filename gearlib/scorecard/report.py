@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 import os
 
-from .cache import write_text_atomic
+from .. import files
 from .statements import SECTION_TITLES, SECTIONS
 
 __all__ = ["score", "summary", "to_frame", "SECTION_PARAM", "section_rows", "mismatches", "to_markdown",
@@ -107,7 +107,7 @@ def report_text(rows, identification=None, title="Reproduction scorecard", setup
     if compare is None:
         out += [summary(rows), "", f"Mismatches by cause: {cause_text(rows)}.", ""]
     else:
-        out += [f"| reading | score | mismatches by cause |", "|---|---|---|",
+        out += ["| reading | score | mismatches by cause |", "|---|---|---|",
                 f"| {labels[0]} | {summary(rows).split(': ', 1)[1]} | {cause_text(rows)} |",
                 f"| {labels[1]} | {summary(compare).split(': ', 1)[1]} | {cause_text(compare)} |", "",
                 summary(rows), ""]
@@ -174,5 +174,5 @@ def write_report(rows, path="reports/reproduction.md", identification=None, titl
     folder = os.path.dirname(os.fspath(path))
     if folder:
         os.makedirs(folder, exist_ok=True)
-    write_text_atomic(path, text)
+    files.write_text(path, text)
     return os.fspath(path)

@@ -79,10 +79,10 @@ LIKELY_NUMERICS = (Numerics("rk45", rtol=1e-3, atol=1e-6), Numerics("plain-rk4",
 
 @dataclass(frozen=True)
 class Resolution:
-    """Resolution(transient=500, record=256, steps_per_period=256, range_points=41, sweep_factor=1.0,
+    """Resolution(transient=500, periods=256, steps_per_period=256, range_points=41, sweep_factor=1.0,
     lle_periods=800, scan_points=33, range_scan=41, ks_periods=30, numerics=GEARLIB)
 
-    Mesh periods discarded / recorded per point (record >= 128 so periods up to ``analysis.MAX_PERIOD`` = 64
+    Mesh periods discarded / recorded per point (periods >= 128 so periods up to ``analysis.MAX_PERIOD`` = 64
     are detectable), RK4 steps per mesh period, interior points per ``range`` statement (at least
     ``MIN_SCAN``), fraction of the table's sweep sizes ``n`` (a sweep has at least ``MIN_SCAN`` values),
     Lyapunov averaging periods (in ``LLE_BLOCKS`` blocks: the exponent and its standard error), points of
@@ -90,7 +90,7 @@ class Resolution:
     with Kahraman & Singh (1991) and the integrator (``Numerics``)."""
 
     transient: int = 500
-    record: int = 256
+    periods: int = 256
     steps_per_period: int = 256
     range_points: int = 41
     sweep_factor: float = 1.0
@@ -119,7 +119,7 @@ LLE_ALIGN = 20
 
 #: Publication resolution (the notebooks' default) and the quick resolution (CI, identification).
 PUBLICATION = Resolution()
-QUICK = Resolution(transient=300, record=128, steps_per_period=128, range_points=21, sweep_factor=0.5,
+QUICK = Resolution(transient=300, periods=128, steps_per_period=128, range_points=21, sweep_factor=0.5,
                    lle_periods=400, scan_points=17, range_scan=21, ks_periods=10)
 
 
