@@ -239,4 +239,4 @@ def benchmark_map(n: int = 200, load: str = "light") -> xr.Dataset:
     over BENCH_LLE_PERIODS periods from the final state (the convention of ``sweep(lle=True)``), not
     ``state``'s 200 + 600 (``make bench``: ``map_200x200_s``)."""
     return motion_map(paper_params(load), f"Omega:0.2:2.2:{int(n)}", f"zeta:0.02:0.2:{int(n)}",
-                      lle_transient=0, lle_periods=BENCH_LLE_PERIODS)
+                      lle_transient=0, lle_periods=BENCH_LLE_PERIODS, progress=False)
