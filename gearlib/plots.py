@@ -389,11 +389,8 @@ def response_panels(response, title=None, n_periods_wave=None, fmax=3.0, figsize
 
 def _bifurcation_data(data, param):
     """-> (param_name, values (n,), P (n, m), ds or None)."""
-    try:
-        import xarray as xr
-    except ImportError:  # pragma: no cover
-        xr = None
-    if xr is not None and isinstance(data, xr.Dataset):
+    import xarray as xr
+    if isinstance(data, xr.Dataset):
         if "poincare_X" not in data:
             raise KeyError("dataset has no 'poincare_X' variable")
         pX = data["poincare_X"]

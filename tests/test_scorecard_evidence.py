@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from gearlib import scorecard as sc
+from gearlib import paper_params, scorecard as sc
 from gearlib.cli import main
 from gearlib.cli.scorecard import STATEMENT_KEYS, state_command
 
@@ -32,6 +32,8 @@ def test_every_mismatch_has_a_cause(quick_json):
         if cause in ("coexisting-attractor", "shifted-window", "reading"):
             ev = s["evidence"]
             assert set(ev) == {"params", "x0", "v0", "motion"} and ev["params"]["load"] in ("light", "heavy")
+        if cause == "numerics":
+            assert set(s["evidence"]) == {"params", "x0", "v0", "motion", "resolution"}
         if cause == "unexplained":
             assert s["evidence"] is None
 
@@ -67,3 +69,16 @@ def test_one_evidence_through_a_subprocess(quick_json):
                          text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["motion"] == s["evidence"]["motion"]
+
+
+def test_numerics_evidence_reproduces_under_its_resolution(quick_json):
+    """A ``numerics`` evidence carries the Resolution (integrator included) under which the stated state
+    appears; ``scorecard.reproduce`` under it gives the stated state."""
+    rows = [s for s in quick_json["statements"] if not s["match"] and s["cause"].startswith("numerics")]
+    if not rows:
+        pytest.skip("no numerics mismatch in this reading")
+    for s in rows:
+        ev = s["evidence"]
+        p = dict(ev["params"])
+        params = paper_params(p.pop("load")).replace(**p)
+        assert sc.reproduce(params, ev["x0"], ev["v0"], resolution=ev["resolution"]).label == ev["motion"], s["id"]

@@ -26,8 +26,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..analysis import MAX_PERIOD, decision, detect_period, impact_state
-from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, monodromy, run_batch
+from .. import baselines
+from ..engine import POINT_FIELDS, Points, groups, lyapunov_many, run_batch
 from ..model import FLOAT_FIELDS, Params
+from ..orbits import find_orbits
 from ..validate import number
 from .settings import LLE_ALIGN, LLE_BLOCKS
 from .statements import loads, values
@@ -147,10 +149,6 @@ def integrate(points, x0, v0, *, transient, periods, steps_per_period, numerics)
     baselines of ``gearlib.baselines`` (``rk45``, ``plain_rk4``), which return the same keys."""
     if numerics.method == "gearlib":
         return run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
-    try:
-        from .. import baselines
-    except ImportError as exc:      # the baselines module is written on branch engine (issue 11)
-        raise RuntimeError(f"numerics {numerics.text!r} needs gearlib.baselines ({exc})") from None
     if numerics.method == "rk45":
         return baselines.rk45(points, x0, v0, transient=transient, periods=periods, rtol=numerics.rtol,
                               atol=numerics.atol)
@@ -158,34 +156,17 @@ def integrate(points, x0, v0, *, transient, periods, steps_per_period, numerics)
                                steps_per_period=numerics.steps_per_period)
 
 
-def _orbits_module():
-    try:
-        from .. import orbits
-    except ImportError:             # the periodic-orbit tools are written on branch beyond (issue 11)
-        return None
-    return orbits if hasattr(orbits, "find_orbits") else None
-
-
 def orbit_multipliers(points, period, x0, v0, *, steps_per_period) -> np.ndarray:
     """orbit_multipliers(points, period, x0, v0, *, steps_per_period) -> (P, 2) complex
 
     The Floquet multipliers of the period-``period`` orbit near (x0[i], v0[i]) of every point of a Points
-    batch: with ``gearlib.orbits``, those of the orbit Newton converges to from there (``find_orbits``; NaN
-    where it does not converge); without it, the eigenvalues of the monodromy matrix over ``period``
-    periods at (x0, v0) itself (``engine.monodromy``), which differ from the orbit's by O(distance to the
-    orbit). Used to confirm a label that is the limit of a still-contracting record (``analysis.decision``)."""
+    batch: those of the orbit Newton converges to from there (``orbits.find_orbits``; NaN where it does not
+    converge). Used to confirm a label that is the limit of a still-contracting record (``analysis.decision``)."""
     P = len(points)
     out = np.full((P, 2), np.nan + 0j)
-    orbits = _orbits_module()
-    if orbits is not None:
-        for i, orb in enumerate(orbits.find_orbits(points, int(period), x0, v0, steps_per_period=steps_per_period)):
-            if orb.converged:
-                out[i] = orb.multipliers
-        return out
-    _, M, status = monodromy(points, x0, v0, periods=int(period), steps_per_period=steps_per_period)
-    for i in range(P):
-        if status[i] == 0 and np.all(np.isfinite(M[i])):
-            out[i] = np.linalg.eigvals(M[i])
+    for i, orb in enumerate(find_orbits(points, int(period), x0, v0, steps_per_period=steps_per_period)):
+        if orb.converged:
+            out[i] = orb.multipliers
     return out
 
 

@@ -35,12 +35,11 @@ import numpy as np
 from ..model import paper_params
 from .batch import Batch, Spec, fig5_specs, point_spec
 from .judging import jump_of, matches, present, span_text, verdict
-from .settings import (CAUSES, FIG5_OMEGAS, HEAVY_LOADS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
+from .settings import (CAUSES, Resolution, resolution_from, FIG5_OMEGAS, HEAVY_LOADS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
                        LONG_TRANSIENT_FACTOR, SCAN_HALF_WIDTH)
 from .statements import fmt, loads, rounded, tokens, values
 
-__all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence", "reading_setups",
-           "baselines_available"]
+__all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence", "reading_setups"]
 
 #: Named alternative readings of the paper tried for the ``reading`` cause: Params fields applied to both
 #: loads, or under "heavy" to the heavy load only.
@@ -56,15 +55,6 @@ READINGS = {
 #: Relative scalings d tried for a ``shifted-window`` of a range-like statement (a point uses the finer
 #: ``Resolution.scan_points`` grid over the same +-SCAN_HALF_WIDTH).
 RANGE_SHIFTS = 17
-
-
-def baselines_available() -> bool:
-    """Whether ``gearlib.baselines`` (the paper's likely integrators, branch engine) can be imported."""
-    try:
-        from .. import baselines  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def reading_setups(setup) -> dict:
@@ -86,10 +76,26 @@ def reading_setups(setup) -> dict:
     return out
 
 
+def reproduce(params, x0=0.0, v0=0.0, resolution=None):
+    """reproduce(params, x0=0.0, v0=0.0, resolution=None) -> analysis.Motion, or the scorecard's State
+
+    Without ``resolution``: the point as ``python -m gearlib state`` runs it (``cli.state.state_report``: fast
+    kernel, engine TRANSIENT, PERIODS, STEPS_PER_PERIOD, ``classify``). With a ``settings.Resolution`` (or its
+    ``dataclasses.asdict`` form, as a ``numerics`` evidence carries it): the point as a scorecard batch of
+    that resolution and integrator labels it (``batch.Batch``); both results have ``.label`` and ``.impact``."""
+    if resolution is not None and not isinstance(resolution, Resolution):
+        resolution = resolution_from(resolution)
+    return _reproduce(params, float(x0), float(v0), resolution)
+
+
 @lru_cache(maxsize=512)
-def reproduce(params, x0=0.0, v0=0.0):
-    """reproduce(params, x0=0.0, v0=0.0) -> analysis.Motion: the point as ``python -m gearlib state`` runs it
-    (``cli.state.state_report``: fast kernel, engine TRANSIENT, PERIODS, STEPS_PER_PERIOD, ``classify``)."""
+def _reproduce(params, x0, v0, resolution):
+    if resolution is not None:
+        from .batch import Batch, Spec
+        b = Batch(resolution)
+        key = b.want(Spec(params, None, None), float(x0), float(v0))
+        b.run()
+        return b.get(key)
     from ..analysis import classify
     from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
     from ..integrate import simulate
@@ -104,19 +110,24 @@ def _jsonable(v):
     return dataclasses.asdict(v)
 
 
-def evidence(params, load, x0, v0, state) -> dict:
-    """evidence(params, load, x0, v0, state) -> {"params": {...}, "x0", "v0", "motion"}: ``params`` holds
-    the load and every Params field that differs from ``paper_params(load)``."""
+def evidence(params, load, x0, v0, state, resolution=None) -> dict:
+    """evidence(params, load, x0, v0, state, resolution=None) -> {"params": {...}, "x0", "v0", "motion"}:
+    ``params`` holds the load and every Params field that differs from ``paper_params(load)``. A
+    ``numerics`` evidence adds ``"resolution"``: the ``Resolution`` (as ``dataclasses.asdict``) under
+    which the stated state appears, for ``reproduce(..., resolution=...)``."""
     ref = paper_params(load)
     diff = {f.name: _jsonable(getattr(params, f.name)) for f in dataclasses.fields(params)
             if getattr(params, f.name) != getattr(ref, f.name)}
-    return {"params": {"load": load, **diff}, "x0": float(x0), "v0": float(v0), "motion": state}
+    out = {"params": {"load": load, **diff}, "x0": float(x0), "v0": float(v0), "motion": state}
+    if resolution is not None:
+        out["resolution"] = dataclasses.asdict(resolution)
+    return out
 
 
 class Context:
     """Context(batch, setups, diagnose_numerics=True): the batches the diagnosis of one evaluation runs on:
     the evaluation's ``batch``, a batch with LONG_TRANSIENT_FACTOR x the transient, one batch per likely
-    numerics (when ``gearlib.baselines`` is there) and the reading set-ups of every set-up."""
+    numerics and the reading set-ups of every set-up."""
 
     def __init__(self, batch, setups=(), diagnose_numerics=True):
         self.batch = batch
@@ -124,7 +135,7 @@ class Context:
         self.long_batch = Batch(dataclasses.replace(res, transient=LONG_TRANSIENT_FACTOR * res.transient),
                                 batch.base_of)
         self.numerics = {}
-        if diagnose_numerics and res.numerics.method == "gearlib" and baselines_available():
+        if diagnose_numerics and res.numerics.method == "gearlib":
             self.numerics = {n: Batch(dataclasses.replace(res, numerics=n), batch.base_of) for n in LIKELY_NUMERICS}
         self.readings = {id(s): reading_setups(s) for s in setups}
 
@@ -289,7 +300,8 @@ class Diagnosis:
             if ok:
                 hit = next(((v, p) for v, p in zip(self.vals, pts) if matches(self.row, p)), (self.vals[0], pts[0]))
                 return (f"the statement holds under {text}",
-                        evidence(self.spec(hit[0]).params(), self.load, 0.0, 0.0, self.stated_text(hit[1])))
+                        evidence(self.spec(hit[0]).params(), self.load, 0.0, 0.0, self.stated_text(hit[1]),
+                                 resolution=b.res))
         return None
 
     def reading(self):

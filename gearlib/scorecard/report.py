@@ -148,7 +148,15 @@ def report_text(rows, identification=None, title="Reproduction scorecard", setup
 
 
 def _evidence_text(ev) -> str:
-    """The ``python -m gearlib state`` command line of an evidence point."""
+    """The command that re-runs an evidence point: ``python -m gearlib state`` or, for a ``numerics``
+    evidence (which carries its ``resolution``), ``scorecard.reproduce`` under that resolution."""
+    if "resolution" in ev:
+        p = dict(ev["params"])
+        load = p.pop("load")
+        repl = ", ".join(f"{k}={v!r}" for k, v in p.items())
+        code = (f"import gearlib as gl, gearlib.scorecard as sc; print(sc.reproduce(gl.paper_params({load!r})"
+                f".replace({repl}), {ev['x0']!r}, {ev['v0']!r}, resolution={ev['resolution']!r}).label)")
+        return f"python -c \"{code}\"  ->  {ev['motion']}"
     args = " ".join(f"--{k} {v}" for k, v in ev["params"].items())
     return f"python -m gearlib state {args} --x0 {ev['x0']!r} --v0 {ev['v0']!r}  ->  {ev['motion']}"
 

@@ -13,7 +13,7 @@ from ..model import HEAVY_LOAD_READINGS
 from ..validate import choice
 
 __all__ = ["Numerics", "GEARLIB", "LIKELY_NUMERICS", "NUMERICS_METHODS", "Resolution", "PUBLICATION", "QUICK",
-           "resolution", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
+           "resolution", "resolution_from", "resolve", "INITIAL_STATES", "SCAN_HALF_WIDTH", "LONG_TRANSIENT_FACTOR", "KS_REL_TOL",
            "FIG5_OMEGAS", "RANGE_FRACTION", "MIN_SCAN", "LLE_BLOCKS", "LLE_ALIGN", "JUMP_TOLERANCE", "JUMP_FACTOR",
            "JUMP_MIN_STEP", "CAUSES", "HEAVY_LOADS", "RK45_SCATTER"]
 
@@ -126,6 +126,18 @@ QUICK = Resolution(transient=300, periods=128, steps_per_period=128, range_point
 def resolution(quick=False, **changes) -> Resolution:
     """resolution(quick=False, **changes) -> ``QUICK`` or ``PUBLICATION`` with some fields changed."""
     return dataclasses.replace(QUICK if quick else PUBLICATION, **changes)
+
+
+def resolution_from(d) -> Resolution:
+    """resolution_from(d) -> Resolution from its ``dataclasses.asdict`` form (a ``numerics`` evidence's
+    ``"resolution"``); unknown keys raise a ValueError naming them."""
+    d = dict(d)
+    fields = {f.name for f in dataclasses.fields(Resolution)}
+    if set(d) - fields:
+        raise ValueError(f"resolution: unknown field(s) {sorted(set(d) - fields)}; allowed {sorted(fields)}")
+    if isinstance(d.get("numerics"), dict):
+        d["numerics"] = Numerics(**d["numerics"])
+    return Resolution(**d)
 
 
 def resolve(quick=False, resolution=None) -> Resolution:
