@@ -387,8 +387,9 @@ def converged_period(X, V=None, max_period=MAX_PERIOD, rtol=CONVERGED_RTOL, wind
     max_period such that each of the last w = max(2 n, window) points agrees with the point n earlier,
     |p_k - p_{k-n}| <= rtol * max(1, spread) for X and for V separately (spread: max - min of the
     component over the last w + n points, as in ``detect_period``); 0 if there is none (not converged,
-    not periodic, too few points for any n, or non-finite points). The rule looks only at the row's own
-    points, so a decision never depends on how sequences are batched.
+    not periodic, too few points for any n, or a non-finite point). The rule looks only at the row's own
+    points, so a decision never depends on how sequences are batched. Compiled, written once in
+    ``kernels.convergence.converged_row`` (the adaptive transient applies the same function).
 
     Used by the adaptive transient (``engine.run_batch(transient="auto")``): a point stops its transient
     at the first check where this is non-zero. With rtol four orders below ``PERIOD_RTOL`` a stopped
@@ -402,35 +403,10 @@ def converged_period(X, V=None, max_period=MAX_PERIOD, rtol=CONVERGED_RTOL, wind
     P, m = X.shape
     if any(c.shape != (P, m) for c in comps):
         raise ValueError(f"converged_period: X and V must have one shape, got {[c.shape for c in comps]}")
-    out = np.zeros(P, dtype=int)
-    nmax = min(int(max_period), m)
-    ns = np.arange(1, nmax + 1)
-    ns = ns[ns + np.maximum(2 * ns, int(window)) <= m]
-    if ns.size == 0:
-        return int(out[0]) if scalar else out
-    # screen: the last point repeats the point n earlier, for every n at once (the spread of the whole
-    # row bounds every window's, so the screen is never stricter than the test; NaN fails both)
-    cand = None
-    for c in comps:
-        spread = c.max(axis=1) - c.min(axis=1)
-        ok = np.abs(c[:, -1:] - c[:, m - 1 - ns]) <= rtol * np.maximum(1.0, spread)[:, None]
-        cand = ok if cand is None else cand & ok
-    todo = np.flatnonzero(cand.any(axis=1))
-    for k in np.flatnonzero(cand[todo].any(axis=0)):
-        todo = todo[out[todo] == 0]
-        if todo.size == 0:
-            break
-        n = int(ns[k])
-        rows = todo[cand[todo, k]]
-        if rows.size == 0:
-            continue
-        w = max(2 * int(n), int(window))
-        ok = np.ones(rows.size, dtype=bool)
-        for c in comps:
-            seg = c[rows, m - w - n:]
-            tol = rtol * np.maximum(1.0, seg.max(axis=1) - seg.min(axis=1))
-            ok &= np.all(np.abs(seg[:, n:] - seg[:, :-n]) <= tol[:, None], axis=1)
-        out[rows[ok]] = n
+    from .kernels.convergence import converged_rows
+    Xc = np.ascontiguousarray(X)
+    Vc = Xc if V is None else np.ascontiguousarray(comps[1])
+    out = converged_rows(Xc, Vc, int(max_period), float(rtol), int(window))
     return int(out[0]) if scalar else out
 
 

@@ -64,8 +64,10 @@ START_MODES = ("zero", "continue-forward", "continue-backward")
 #: Fields read per point by the kernels; the others (``TABLE_FIELDS``) select the coefficient tables.
 POINT_FIELDS = ("Omega", "zeta", "b", "Fm", "Fa", "phi")
 TABLE_FIELDS = ("gear", "stiffness", "friction", "damping", "mu")
-#: Rough cost of one RK4 point-step on one core [s], for run-time estimates (chunk sizes, progress).
-STEP_COST_S = 6e-9
+#: Rough cost of one RK4 point-step on one core [s], for run-time estimates (chunk sizes, progress):
+#: 2.8e-9 measured in a quiet ``make bench`` (steps_per_s_per_core 3.6e8). It was 6e-9, which split the
+#: 1000-point diagram into two chunks and cost ~9 % of ``sweep_1000_s`` (0.237 -> 0.216 s, same run).
+STEP_COST_S = 3e-9
 
 
 class ShortTransientWarning(UserWarning):
@@ -284,11 +286,13 @@ def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
 def _auto(pts, x0, v0, S, max_transient):
     """The adaptive transient of one table group. The points still in their transient run together for
     AUTO_LAUNCH periods per kernel call (its Poincare points recorded); after every AUTO_BLOCK periods
-    ``analysis.converged_period`` looks at each point's Poincare points so far, and a point stops at the
+    the rule of ``analysis.converged_period`` looks at each point's Poincare points so far
+    (``kernels.convergence.first_converged``: all checks of a call at once, compiled), and a point stops at the
     first such check it passes, with its state there (the Poincare point, bit for bit the state a run
     stopped there would have). Returns the states at the end of each point's transient, the periods it
     ran and the redo counts (of the periods run, including those past the stop within a call)."""
-    from .analysis import MAX_PERIOD, converged_period
+    from .analysis import CONVERGED_RTOL, CONVERGED_WINDOW, MAX_PERIOD
+    from .kernels.convergence import first_converged
 
     n = len(x0)
     x = np.array(x0, dtype=float)
@@ -307,17 +311,8 @@ def _auto(pts, x0, v0, S, max_transient):
         h0 = hX.shape[1]
         seqX = np.concatenate([hX, r["strobe_X"]], axis=1)  # Poincare points of periods t - h0 .. t + L - 1
         seqV = np.concatenate([hV, r["strobe_V"]], axis=1)
-        stop = np.full(active.size, -1)  # the check (periods since t) at which the point stops
-        stop[r["status"] != 0] = L       # diverged within the call: done (its data are NaN)
-        for c in range(AUTO_BLOCK - t % AUTO_BLOCK, L + 1, AUTO_BLOCK):
-            if t + c >= max_transient:
-                break
-            pending = stop < 0
-            if not pending.any():
-                break
-            m = min(t + c, H)  # the last m Poincare points before period t + c (views: no copies)
-            conv = converged_period(seqX[:, h0 + c - m:h0 + c], seqV[:, h0 + c - m:h0 + c]) > 0
-            stop[pending & conv] = c
+        stop = first_converged(seqX, seqV, r["status"], h0, t, L, AUTO_BLOCK, max_transient, H,  # the check
+                               MAX_PERIOD, CONVERGED_RTOL, CONVERGED_WINDOW)  # (periods since t) it stops at
         go_on = stop < 0
         stopped = ~go_on & (stop < L)
         i_stop = active[stopped]

@@ -1,7 +1,9 @@
-"""Shared pytest set-up: headless matplotlib (Agg) for every test, and the quick scorecard's JSON object
-computed once per test session (the scorecard tests of several files read it)."""
+"""Shared pytest set-up: headless matplotlib (Agg) for every test, SIGINT raising KeyboardInterrupt in the
+test process, and the quick scorecard's JSON object computed once per test session (the scorecard tests of
+several files read it)."""
 import json
 import os
+import signal
 import subprocess
 import sys
 from functools import lru_cache
@@ -11,6 +13,12 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
+
+# The interrupt tests send SIGINT to this process (and to CLI subprocesses, which restore the handler
+# themselves: gearlib.cli.honour_sigint). A test run started in the background by a non-interactive shell
+# inherits SIGINT ignored; Python's default (KeyboardInterrupt) is what those tests and users start from.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @lru_cache(maxsize=None)

@@ -120,3 +120,26 @@ def test_cli_transient_auto():
     assert r.returncode == 0, r.stderr
     r = _cli("sweep", "--param", "Omega", "--start", "0.8", "--stop", "1.2", "--transient", "soon")
     assert r.returncode != 0 and "auto" in r.stderr
+
+
+def test_the_checks_of_one_call_apply_the_rule_at_each_check():
+    """kernels.convergence.first_converged (all checks of one kernel call at once, as engine._auto runs them)
+    stops each row at the first check where analysis.converged_period of the points so far is non-zero."""
+    from gearlib.kernels.convergence import first_converged
+    k = np.arange(260)
+    rows = np.vstack([1.0 + 0.5**k, np.array([1.0, 3.0, 2.0])[k % 3] + 0.8**k, np.sin(1.234 * k),
+                      1.0 + 0.97**k, 2.0 + 0 * k])
+    status = np.array([0, 0, 0, 0, 1])
+    h0, t, L, block, H = 200, 200, 60, 8, 192
+    stop = first_converged(rows, 2 * rows, status, h0, t, L, block, engine.TRANSIENT, H, analysis.MAX_PERIOD,
+                           analysis.CONVERGED_RTOL, analysis.CONVERGED_WINDOW)
+    for i in range(rows.shape[0]):
+        want = -1 if status[i] == 0 else L
+        if status[i] == 0:
+            for c in range(block - t % block, L + 1, block):
+                m = min(t + c, H)
+                if converged_period(rows[i, h0 + c - m:h0 + c], 2 * rows[i, h0 + c - m:h0 + c]) > 0:
+                    want = c
+                    break
+        assert stop[i] == want, (i, stop[i], want)
+    assert stop[0] == block and stop[2] == -1 and stop[4] == L

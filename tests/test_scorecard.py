@@ -415,16 +415,13 @@ def test_numerics_is_a_setting_of_the_batch(monkeypatch):
     """The integrator of a batch comes from Resolution.numerics; another integrator (here a stand-in module
     for gearlib.baselines that runs the engine at 64 steps) is called with the batch's points and its labels
     use the points and the 0-1 test (no tangent dynamics)."""
-    import sys
     import types
     calls = []
 
     def plain_rk4(points, x0, v0, *, transient, periods, steps_per_period=256):
         calls.append(steps_per_period)
         return engine.run_batch(points, x0, v0, transient=transient, periods=periods, steps_per_period=64)
-    monkeypatch.setitem(sys.modules, "gearlib.baselines", types.SimpleNamespace(plain_rk4=plain_rk4, rk45=None))
-    import gearlib
-    monkeypatch.setattr(gearlib, "baselines", sys.modules["gearlib.baselines"], raising=False)
+    monkeypatch.setattr(sc_batch, "baselines", types.SimpleNamespace(plain_rk4=plain_rk4, rk45=None))
     res = sc.resolution(True, numerics=sc.Numerics("plain-rk4", steps_per_period=64))
     b = sc_batch.Batch(res)
     keys = [b.want(sc_batch.Spec(paper_params("light"), "Omega", om)) for om in (0.3, 1.5)]

@@ -16,7 +16,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import signal
 import sys
+import threading
 
 __all__ = ["main", "build_parser", "CLIError", "subcommand_modules"]
 
@@ -56,12 +58,26 @@ def _one_line(message) -> str:
     return " ".join(str(message).split())
 
 
+def honour_sigint() -> None:
+    """honour_sigint() -> None: make SIGINT raise KeyboardInterrupt again if the process inherited it ignored.
+
+    A program started in the background by a non-interactive shell (``cmd &`` in a script, many CI runners)
+    inherits SIGINT ignored (POSIX, "Signal Concepts"), and Python then installs no KeyboardInterrupt
+    handler (Python docs, ``signal``: "SIGINT is translated into a KeyboardInterrupt exception if the parent
+    process has not changed it"). The command line promises that SIGINT stops a run within 2 s and keeps its
+    finished chunks (docs/runs.md), so it restores Python's handler; the library itself (``executor``,
+    ``files``) leaves an ignored SIGINT ignored, as its caller chose."""
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 def main(argv=None) -> int:
     """main(argv=None) -> int
 
     Parse ``argv`` (default ``sys.argv[1:]``), run the subcommand and return its exit status.  Argument
     and value errors print ``error: <message>`` (one line) on stderr and return 2.
     """
+    honour_sigint()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
