@@ -248,6 +248,29 @@ display(Image(plots.save(fig, f"{fig_dir}/friction_power", formats=formats)[0], 
 display(pd.DataFrame(power_rows))
 
 # %% [markdown]
+# The energy balance of the run (`energy.energy_balance`, docs/model.md §3): over whole recorded mesh periods
+# the change of kinetic energy equals the work of the excitation, of the viscous damping, of the mesh
+# stiffness and of the friction (the η_i − 1 parts of both), each integrated from the dense output of the
+# fast kernel. The residual, relative to the largest term, measures how well the integrator and the
+# bookkeeping of the friction agree; with the printed sign the friction work is positive (it feeds the
+# vibration), with the dissipative sign negative.
+
+# %%
+balance_rows = []
+for model in ("paper", "dissipative"):
+    run = simulate(base.replace(friction=model), transient=transient, periods=periods, method="fast",
+                   steps_per_period=steps_per_period, samples_per_period=1024)
+    eb = energy.energy_balance(run)
+    balance_rows.append({"friction sign": model, **{k: eb[k] for k in ("kinetic", "forcing", "damping", "stiffness",
+                                                                  "friction")},
+                         "residual / largest term": eb["residual"] / eb["scale"]})
+balance = pd.DataFrame(balance_rows)
+display(balance)
+assert (balance["residual / largest term"].abs() < 1e-4).all(), balance
+works = balance.set_index("friction sign")["friction"]
+assert works["paper"] > 0.0 > works["dissipative"], works   # the printed sign feeds the vibration
+
+# %% [markdown]
 # Fig. 5b again with the dissipative sign: X (dissipative friction) against the friction-free P and the
 # ref. 29 model Y, at the nominal set-up (light load, Ω = 1).
 
