@@ -3,7 +3,6 @@ test process, and the quick scorecard's JSON object computed once per test sessi
 several files read it)."""
 import json
 import os
-import signal
 import subprocess
 import sys
 from functools import lru_cache
@@ -15,10 +14,11 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 
 # The interrupt tests send SIGINT to this process (and to CLI subprocesses, which restore the handler
-# themselves: gearlib.cli.honour_sigint). A test run started in the background by a non-interactive shell
-# inherits SIGINT ignored; Python's default (KeyboardInterrupt) is what those tests and users start from.
-if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+# themselves). A test run started in the background by a non-interactive shell inherits SIGINT ignored;
+# Python's default (KeyboardInterrupt) is what those tests and users start from.
+from gearlib.cli import honour_sigint  # noqa: E402
+
+honour_sigint()
 
 
 @lru_cache(maxsize=None)

@@ -35,8 +35,8 @@ import numpy as np
 from ..model import paper_params
 from .batch import Batch, Spec, fig5_specs, point_spec
 from .judging import jump_of, matches, present, span_text, verdict
-from .settings import (CAUSES, Resolution, resolution_from, FIG5_OMEGAS, HEAVY_LOADS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
-                       LONG_TRANSIENT_FACTOR, SCAN_HALF_WIDTH)
+from .settings import (CAUSES, FIG5_OMEGAS, HEAVY_LOADS, INITIAL_STATES, JUMP_TOLERANCE, LIKELY_NUMERICS,
+                       LONG_TRANSIENT_FACTOR, SCAN_HALF_WIDTH, Resolution, resolution_from)
 from .statements import fmt, loads, rounded, tokens, values
 
 __all__ = ["Context", "Diagnosis", "READINGS", "CAUSES", "reproduce", "evidence", "reading_setups"]
@@ -91,16 +91,14 @@ def reproduce(params, x0=0.0, v0=0.0, resolution=None):
 @lru_cache(maxsize=512)
 def _reproduce(params, x0, v0, resolution):
     if resolution is not None:
-        from .batch import Batch, Spec
         b = Batch(resolution)
-        key = b.want(Spec(params, None, None), float(x0), float(v0))
+        key = b.want(Spec(params, None, None), x0, v0)
         b.run()
         return b.get(key)
     from ..analysis import classify
     from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
     from ..integrate import simulate
-    r = simulate(params, TRANSIENT, PERIODS, method="fast", x0=float(x0), v0=float(v0),
-                 steps_per_period=STEPS_PER_PERIOD)
+    r = simulate(params, TRANSIENT, PERIODS, method="fast", x0=x0, v0=v0, steps_per_period=STEPS_PER_PERIOD)
     return classify(r)
 
 
