@@ -212,28 +212,12 @@ display(Image(plots.save(fig, f"{fig_dir}/fig25", formats=formats)[0], width=640
 # single-sided otherwise). The paper's state for each figure is the one the statements table
 # `gearlib/data/paper_statements.csv` gives for that figure and damping ratio (`scorecard.stated_states`:
 # the rows of the figure, and of a range of figures such as "20-24" that contain the value); "agree"
-# compares with it (motion and impact, where stated). The table is also written to
+# compares with it (motion and impact, where stated). `scorecard.write_response_states` also writes the table to
 # `reports/response_states_3_3.md`.
 
 # %%
-lines = ["| Fig. | ζ | paper: motion | paper: impact | statements | gearlib: motion | gearlib: impact | λ | F_k min | agree |",
-         "|---|---|---|---|---|---|---|---|---|---|"]
-n_agree = 0
-for figure, suffix, value, m in states:
-    paper = scorecard.stated_states(figure, value)
-    assert paper["ids"], f"Fig. {figure}, ζ = {value}: paper_statements.csv states nothing for this figure"
-    ok = (not paper["motion"] or m.label in paper["motion"]) and (not paper["impact"] or m.impact in paper["impact"])
-    n_agree += ok
-    lines.append(f"| {figure}{suffix} | {value:g} | {' or '.join(paper['motion']) or '—'} | "
-                 f"{' or '.join(paper['impact']) or '—'} | {', '.join(paper['ids'])} | {m.label} | {m.impact} | "
-                 f"{m.lle:.3f} | {m.Fk_min:.3g} | {'✓' if ok else '✗'} |")
-summary_line = f"{n_agree} of {len(states)} response figures agree with the paper's stated state."
-table = "\n".join(lines) + f"\n\n{summary_line}\n"
-os.makedirs(reports_dir, exist_ok=True)
-states_report = f"{reports_dir}/response_states_3_3.md"
-with open(states_report, "w", encoding="utf-8") as fh:
-    fh.write("# Section 3.3: computed states of the response figures\n\n" + table)
-display(Markdown(table))
+states_table = scorecard.write_response_states(states, "3.3", reports_dir)
+display(Markdown(states_table["table"]))
 
 # %% [markdown]
 # ## Reproduction scorecard, Section 3.3
@@ -254,13 +238,7 @@ display(Markdown(scorecard.to_markdown(section_rows)))
 # pinned, as a regression test, by `tests/test_pin_scorecard.py`.
 
 # %%
-statements = scorecard.load_statements()
-assert [r["id"] for r in rows] == [s["id"] for s in statements], "not every statement was evaluated"
-own = {s["id"] for s in statements if s["section"] == "3.3"}
-assert own and own <= {r["id"] for r in section_rows}, f"missing from the table: {own - {r['id'] for r in section_rows}}"
-assert all(r["section"] == "3.3" or (r["section"] == "4" and r["param"] == "zeta") for r in section_rows)
-assert all(str(r["computed"]).strip() for r in section_rows), "a statement without a computed state"
-assert all(str(r["cause"]).strip() for r in scorecard.mismatches(section_rows)), "a mismatch without a cause"
-with open(states_report, encoding="utf-8") as fh:
-    assert summary_line in fh.read() and len(states) == len(responses) + len(low)
+scorecard.check_section(rows, "3.3")
+with open(states_table["path"], encoding="utf-8") as fh:
+    assert states_table["summary"] in fh.read() and states_table["total"] == len(responses) + len(low)
 print(scorecard.summary(section_rows))

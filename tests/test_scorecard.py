@@ -452,3 +452,32 @@ def test_the_likely_numerics_run_through_the_baselines():
     key = strict.want(sc_batch.Spec(paper_params("light"), "Omega", 0.3))
     strict.run()
     assert strict.get(key).label != "P1"                     # the scatter does not repeat to 1e-6
+
+
+def test_response_states_table_judges_each_figure_against_the_statements(tmp_path):
+    """scorecard.response_states (notebooks 02-04): a figure agrees when its motion and impact are among the
+    stated ones; a figure the table states nothing for is an error naming it; the file is written whole."""
+    from types import SimpleNamespace as NS
+    good = NS(label="P1", impact="none", lle=-0.07, Fk_min=0.1)        # Fig. 8, Omega = 0.3: P1, no impact
+    bad = NS(label="chaos", impact="double-sided", lle=0.05, Fk_min=-0.2)
+    out = sc.write_response_states([("8", "", 0.3, good), ("8", "b", 0.3, bad)], "3.2", str(tmp_path))
+    assert (out["agree"], out["total"]) == (1, 2)
+    assert out["summary"] == "1 of 2 response figures agree with the paper's stated state."
+    rows = [ln for ln in out["table"].splitlines() if ln.startswith("| 8")]
+    assert rows[0].endswith("| ✓ |") and rows[1].endswith("| ✗ |") and "| Ω |" in out["table"]
+    assert open(out["path"], encoding="utf-8").read().endswith(out["table"])
+    with pytest.raises(ValueError, match="Fig. 99"):
+        sc.response_states([("99", "", 0.3, good)], "3.2")
+    with pytest.raises(ValueError, match="section"):
+        sc.response_states([], "3.9")
+
+
+def test_check_section_fails_on_a_missing_statement_or_a_mismatch_without_cause():
+    rows = [{**s, "computed": "P1", "match": True, "cause": ""} for s in sc.load_statements()]
+    assert {r["id"] for r in sc.check_section(rows, "3.2")} >= {"O01", "O18"}
+    with pytest.raises(AssertionError, match="not every statement"):
+        sc.check_section(rows[1:], "3.2")
+    broken = [dict(r, match=False, cause="") if r["id"] == "O13" else r for r in rows]
+    with pytest.raises(AssertionError, match="without a cause"):
+        sc.check_section(broken, "3.2")
+    sc.check_section([dict(r, match=False, cause="shifted-window: x") if r["id"] == "O13" else r for r in rows], "3.2")

@@ -45,6 +45,36 @@ def section_rows(rows, section, conclusion=True):
     return own
 
 
+def check_section(rows, section) -> list:
+    """check_section(rows, section) -> ``section_rows(rows, section)``, after the checks that hold whatever
+    the score (the notebooks of 3.2-3.4 run them; the score itself is pinned by tests/test_pin_scorecard.py):
+    every statement of the table was evaluated, in its order; the section's rows hold all of its own
+    statements (and the Conclusion's about its parameter only); each row has a computed state; each
+    mismatch names a cause of ``settings.CAUSES``. AssertionError naming the first failure."""
+    from .settings import CAUSES
+    from .statements import load_statements
+
+    statements = load_statements()
+    sec = str(section)
+    srows = section_rows(rows, sec)
+    problems = []
+    if [r["id"] for r in rows] != [s["id"] for s in statements]:
+        problems.append("not every statement was evaluated")
+    own = {s["id"] for s in statements if s["section"] == sec}
+    if not own or not own <= {r["id"] for r in srows}:
+        problems.append(f"missing from the section's rows: {sorted(own - {r['id'] for r in srows})}")
+    if not all(r["section"] == sec or (r["section"] == "4" and r.get("param") == SECTION_PARAM.get(sec))
+               for r in srows):
+        problems.append("a row of another section")
+    if not all(str(r["computed"]).strip() for r in srows):
+        problems.append("a statement without a computed state")
+    if not all(str(r["cause"]).split(":")[0] in CAUSES for r in mismatches(srows)):
+        problems.append("a mismatch without a cause")
+    if problems:
+        raise AssertionError(f"section {sec}: " + "; ".join(problems))
+    return srows
+
+
 def mismatches(rows):
     """mismatches(rows) -> the rows that do not match."""
     return [r for r in rows if not r["match"]]
