@@ -35,7 +35,8 @@ def response_states(states, section) -> dict:
         paper = stated_states(figure, value)
         if not paper["ids"]:
             raise ValueError(f"Fig. {figure}, {sym} = {value}: paper_statements.csv states nothing for this figure")
-        ok = (not paper["motion"] or m.label in paper["motion"]) and (not paper["impact"] or m.impact in paper["impact"])
+        ok = ((not paper["motion"] or m.label in paper["motion"])
+              and (not paper["impact"] or m.impact in paper["impact"]))
         n_agree += ok
         lines.append(f"| {figure}{suffix} | {value:g} | {' or '.join(paper['motion']) or '—'} | "
                      f"{' or '.join(paper['impact']) or '—'} | {', '.join(paper['ids'])} | {m.label} | {m.impact} | "
