@@ -7,7 +7,9 @@ One concept per module:
 ``steps``    scalar building blocks: one RK4 step, the backlash function, Hermite interpolation of a step,
              location of the crossings |X| = b and the split step (``step_point``);
 ``sweep``    ``run_points``: many points in parallel, vectorised over points (the sweep engine);
-``tangent``  ``lyapunov_points``: the variational equation along the trajectory (Lyapunov exponents).
+``tangent``  ``lyapunov_points``: the variational equation along the trajectory (Lyapunov exponents);
+``convergence`` the convergence rule of a Poincare sequence (``analysis.converged_period``, the adaptive
+             transient's checks).
 
 Numba caches each compiled kernel beside its source (``__pycache__``) and checks only the modification time
 of the file that defines it, not of the files it inlines from (numba documentation, "Cache invalidation").
