@@ -47,9 +47,9 @@ def test_bad_arguments_one_line_error(args, field):
 def test_sweep_writes_netcdf(tmp_path):
     out = tmp_path / "f.nc"
     r = _cli("sweep", "--load", "light", "--param", "Omega", "--start", "0.5", "--stop", "1.5", "--num", "12",
-             "--transient", "50", "--periods", "10", "--out", str(out), "--quiet")
+             "--transient", "50", "--periods", "10", "--out", str(out), "--quiet", "--json")
     assert r.returncode == 0, r.stderr
-    summary = json.loads(r.stdout)
+    summary = json.loads(r.stdout)      # one JSON object (with or without --json)
     assert summary["num"] == 12 and summary["diverged"] == 0
     ds = xr.load_dataset(out)
     ref = gl.sweep(gl.paper_params("light"), "Omega", np.linspace(0.5, 1.5, 12), transient=50, periods=10,

@@ -86,6 +86,9 @@ def register(subparsers) -> None:
     p.add_argument("--init", choices=START_MODES, default="zero", help="initial state of each point (default zero)")
     p.add_argument("--keep", choices=KEEP_MODES, default="poincare", help="what to keep (default poincare)")
     p.add_argument("--lle", action="store_true", help="also compute the largest Lyapunov exponent per point")
+    p.add_argument("--json", action="store_true",
+                   help="print the summary as one JSON object on stdout (what sweep always prints; accepted "
+                        "like the other subcommands' --json)")
     add_run_options(p, "sweep")
     p.set_defaults(func=_checked)
 
