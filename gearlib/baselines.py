@@ -12,9 +12,9 @@
 Both take the engine's points (``engine.Points`` or a sequence of Params) and states, and return the keys of
 ``engine.run_batch``: ``poincare_X``, ``poincare_V`` (P, periods), ``extremes`` (P, 4) x_min, x_max, Fk_min,
 Fk_max over the recorded periods (at the method's own steps), ``status`` (P,) 0 ok / 1 diverged or failed,
-``final`` (P, 2), ``transient`` (P,). They are correct implementations of eq. (17): the right-hand side is
-``model.rhs`` (Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X)) with K, D from
-``model.coefficients``; only the numerics differ from the engine's.
+``final`` (P, 2), ``transient`` (P,). They are correct implementations of eq. (17) with their own right-hand sides of the same equation
+(Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X), K and D from the engine's coefficient tables
+or interpolated from ``model.coefficients``); only the numerics differ from the engine's.
 """
 from __future__ import annotations
 

@@ -3,9 +3,11 @@
 Everything that integrates a batch of points goes through here: ``run_batch`` (Poincare points, extremes,
 status, final state and optional series of every point; ``transient="auto"``), ``lyapunov_many`` /
 ``largest_lyapunov`` (the largest Lyapunov exponent) and ``monodromy`` (the stroboscopic map's Jacobian).
-Long runs split their points into chunks of such batches (``gearlib.executor``). Points that share a gear, stiffness, friction and damping model and mu share one set of coefficient
-tables (``step_tables``, cached) and run in one parallel kernel call; the other fields (``POINT_FIELDS``)
-are per-point arrays (``point_arrays``).
+Long runs split their points into chunks of such batches (``gearlib.executor``). Points that share a gear,
+stiffness, friction and damping model and mu share one set of coefficient tables (``step_tables``,
+cached) and, grouped further by their steps per period (``step_groups``: the step bound in tau), run in
+parallel kernel calls (one per group; ``transient="auto"``: one every ``AUTO_LAUNCH`` periods); the other
+fields (``POINT_FIELDS``) are per-point arrays (``point_arrays``).
 
 Points are either ``Params`` objects (any sequence of them, or objects with the same fields), or a
 ``Points`` batch: one base ``Params`` and per-point arrays of some ``POINT_FIELDS``, validated at once
@@ -299,7 +301,7 @@ def _auto(pts, x0, v0, S, max_transient):
     v = np.array(v0, dtype=float)
     used = np.full(n, int(max_transient), np.int64)
     redo = np.zeros((n, 3), np.int64)
-    H = 3 * MAX_PERIOD  # enough Poincare points to see a period-64 orbit repeat 128 times
+    H = MAX_PERIOD + max(2 * MAX_PERIOD, CONVERGED_WINDOW)  # the points the rule needs for n = MAX_PERIOD
     hX = np.empty((n, 0))  # the last (up to H) Poincare points of the active points, in their order
     hV = np.empty((n, 0))
     active = np.arange(n)

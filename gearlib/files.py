@@ -26,7 +26,7 @@ import uuid
 from pathlib import Path
 
 __all__ = ["OutputError", "atomic_path", "write_bytes", "write_text", "write_netcdf", "check_output",
-           "check_directory", "output_state", "lock", "Lock", "TMP_TAG", "LOCK_TAG"]
+           "check_directory", "output_state", "lock", "Lock", "TMP_TAG", "LOCK_TAG", "tmp_name"]
 
 #: Name parts of the temporary and lock files beside a target ``f.nc``: ``.f.nc.gearlib-tmp-<pid>-<hex>``
 #: and ``.f.nc.gearlib-lock``.
@@ -38,7 +38,9 @@ class OutputError(ValueError):
     """A path gearlib cannot write (one line naming the path)."""
 
 
-def _tmp_name(target: Path) -> Path:
+def tmp_name(target: Path) -> Path:
+    """tmp_name(target) -> the temporary path beside ``target`` a write goes to before its rename (the
+    prefix ``Lock`` cleans up after a killed run)."""
     return target.with_name(f".{target.name}{TMP_TAG}{os.getpid()}-{uuid.uuid4().hex[:8]}")
 
 
@@ -63,7 +65,7 @@ def atomic_path(target):
     (``os.replace``); on any exception, KeyboardInterrupt included, it is removed and the old target is
     untouched."""
     target = Path(target)
-    tmp = _tmp_name(target)
+    tmp = tmp_name(target)
     try:
         yield tmp
         if tmp.is_file():

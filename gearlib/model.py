@@ -55,9 +55,11 @@ FLOAT_FIELDS = {"Omega": (0.0, OMEGA_MAX, True), "zeta": (0.0, 10.0, False), "b"
 
 @lru_cache(maxsize=256)
 def _friction_arm_factor(g: GearPair) -> float:
-    """Largest m_e (l_1/(m_1 r_b1) + l_2/(m_2 r_b2)) after the pitch point (eq. 15), where lambda = -1
-    lowers eta_i; cached per gear (a sweep validates a Params per point, all with the same gear)."""
-    l1, l2 = g.arms(np.array([g.pitch_point_phase, g.contact_ratio]))
+    """Largest m_e (l_1/(m_1 r_b1) + l_2/(m_2 r_b2)) over the path of contact (eq. 15), the factor of mu
+    where lambda = -1 lowers eta_i: after the pitch point under the printed sign, before it under the
+    dissipative one (``friction.direction``), so the whole path [0, eps] is checked; the factor is linear
+    in s, so its largest value is at an end. Cached per gear (a sweep validates a Params per point)."""
+    l1, l2 = g.arms(np.array([0.0, g.contact_ratio]))
     return float(np.max(g.m_e * (l1 / (g.m1 * g.rb1) + l2 / (g.m2 * g.rb2))))
 
 
@@ -97,8 +99,7 @@ class Params:
         choice("friction", self.friction, _friction.FRICTION_MODELS, "friction model")
         choice("damping", self.damping, DAMPING_MODELS, "damping reading")
         # eta_i must stay positive (a negative effective stiffness would be unphysical). Only lambda = -1
-        # (after the pitch point, s in [p, eps]) can lower eta; the arm factor is linear in s, so its
-        # largest value there is at an end of that interval.
+        # can lower eta (``_friction_arm_factor``: its largest factor over the path of contact).
         self._check_mu()
 
     def _check_mu(self):

@@ -51,9 +51,12 @@ __all__ = ["FORMAT", "FORMAT_VERSION", "StoreError", "Store", "numerics", "write
 FORMAT = "gearlib-store"
 FORMAT_VERSION = 1
 ATTR = "gearlib"
-#: The sources whose code computes the numbers (package-relative globs): a change of any of them (or of the
-#: gearlib, numba or numpy version) makes an existing store refuse to be resumed.
-NUMERIC_SOURCES = ("kernels/*.py", "engine.py", "model.py", "stiffness.py", "friction.py", "geometry.py")
+#: The sources whose code computes the numbers of a chunk (package-relative globs): a change of any of them
+#: (or of the gearlib, numba or numpy version) makes an existing store refuse to be resumed. Beside the
+#: integration (kernels, engine and the model it reads) the chunk functions of the long runs and what they
+#: store: the adaptive transient's rule and the labels and impact codes (analysis), sweeps, maps, basins.
+NUMERIC_SOURCES = ("kernels/*.py", "engine.py", "model.py", "stiffness.py", "friction.py", "geometry.py",
+                   "analysis.py", "sweeps.py", "maps.py", "basins.py")
 _CODEC_BYTES = 4  # the crc32c checksum zarr appends to every chunk file
 #: Largest block [bytes] of the widest output read at once from a store (``Store.lazy``).
 READ_BLOCK_BYTES = 32 << 20
@@ -240,7 +243,7 @@ class Store:
     def _create(path: Path, man: dict, inputs: dict):
         """Write the store's zarr v3 metadata (the documents zarr writes, without its per-call overhead)
         and inputs into a temporary directory beside ``path``, then rename it into place."""
-        tmp = path.with_name(f".{path.name}{files.TMP_TAG}{os.getpid()}-{_uuid.uuid4().hex[:8]}")
+        tmp = files.tmp_name(path)
         try:
             tmp.mkdir()
             P, C, K = man["n_points"], man["chunk"], man["n_chunks"]

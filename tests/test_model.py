@@ -276,3 +276,19 @@ def test_replace_fast_path_rejects_like_the_constructor(changes, field):
     with pytest.raises(ValueError) as e_full:
         Params(**{**{f.name: getattr(base, f.name) for f in dataclasses.fields(base)}, **changes})
     assert str(e_fast.value) == str(e_full.value)
+
+
+def test_mu_bound_keeps_eta_positive_for_every_friction_model_on_an_unequal_pair():
+    """The mu check (model._friction_arm_factor) covers the whole path of contact: on an unequal pair the
+    arm factor is not constant, and lambda = -1 (which lowers eta) falls after the pitch point under the
+    printed sign but before it under the dissipative sign. At 99 % of the allowed mu, eta_i > 0 everywhere
+    for every friction model; just above it, Params refuses the value."""
+    from gearlib import friction, model
+    from gearlib.geometry import GearPair
+    g = GearPair(z1=19, z2=71)
+    arm = model._friction_arm_factor(g)
+    u = np.linspace(0.0, 1.0, 4001)
+    for fr in friction.FRICTION_MODELS:
+        assert np.all(friction.eta(g, 0.99 / arm, u, fr) > 0.0), fr
+    with pytest.raises(ValueError, match="mu="):
+        gl.paper_params("light").replace(gear=g, mu=1.01 / arm, friction="dissipative")
