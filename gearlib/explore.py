@@ -9,7 +9,8 @@ Usage (``make lab`` opens ``notebooks/00_explore.ipynb``, which does exactly thi
     explorer                               # last expression of a cell: shows the app
 
 Controls: sliders for Omega, zeta, b, mu, Fm, Fa, phi and the initial state (x0, v0); drop-downs for the
-load case (sets Fm, Fa to ``model.PAPER_LOADS``), the stiffness model (``stiffness.STIFFNESS_MODELS``) and
+load case (sets Fm, Fa to ``model.PAPER_LOADS``), the friction sign (``friction.FRICTION_MODELS``: the
+printed one, the dissipative one, ref. 29, none), the stiffness model (``stiffness.STIFFNESS_MODELS``) and
 the damping reading (``model.DAMPING_MODELS``).  Every change recomputes the response with the fast kernel
 (``simulate(..., method="fast")``), classifies it (``analysis.classify`` with a largest Lyapunov exponent),
 refills the four-panel figure (``plots.response_panels``: waveform, spectrum, phase diagram with the
@@ -74,7 +75,14 @@ from .engine import largest_lyapunov
 from .integrate import simulate
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
 from .plots import _tail, poincare_markersize
+from .friction import FRICTION_MODELS
 from .stiffness import STIFFNESS_MODELS
+from .validate import choice
+
+#: The model drop-downs: Params field -> (choices, label, what a choice is).
+MODEL_CHOICES = {"friction": (FRICTION_MODELS, "λ(t)", "friction model"),
+                 "stiffness": (STIFFNESS_MODELS, "k(t)", "stiffness model"),
+                 "damping": (DAMPING_MODELS, "D(t)", "damping reading")}
 from .sweeps import SWEEPABLE, ShortRecordWarning, sweep
 
 __all__ = ["Explorer", "measure_update_ms", "SLIDERS", "BIFURCATION_RANGES", "LIVE_TRANSIENT",
@@ -214,12 +222,12 @@ class Explorer:
     **values)
 
     The interactive app (see the module docstring). ``values`` set initial slider values (Omega=..., x0=...,
-    stiffness=..., damping=...); a value outside its slider's range or parameters that ``Params`` refuses
+    friction=..., stiffness=..., damping=...); a value outside its slider's range or parameters that ``Params`` refuses
     raise ValueError. ``live``: None (ipympl's widget canvas if the backend is ipympl's), True (ipympl's
     canvas; needs ipympl) or False (Agg canvas). Show the app by making it the last expression of a
     notebook cell (or ``display(explorer.widget)``).
 
-    Attributes: ``sliders`` (name -> FloatSlider), ``load``, ``stiffness``, ``damping`` (Dropdowns),
+    Attributes: ``sliders`` (name -> FloatSlider), ``load``, ``friction``, ``stiffness``, ``damping`` (Dropdowns),
     ``state`` (HTML: motion label, impact, LLE), ``info`` (HTML: parameters and timing), ``figure`` /
     ``canvas`` (the response Figure and its canvas), ``reproduce_html`` (HTML), the bifurcation widgets
     ``bif_param``, ``bif_range``, ``bif_points``, ``bif_button``, ``bif_status`` and ``bif_figure`` /
@@ -260,23 +268,18 @@ class Explorer:
         base = paper_params(load)
         init = {n: getattr(base, n) for n in PARAM_NAMES}
         init.update(x0=0.0, v0=0.0)
-        stiffness = values.pop("stiffness", base.stiffness)
-        damping = values.pop("damping", base.damping)
+        models = {n: values.pop(n, getattr(base, n)) for n in MODEL_CHOICES}
         unknown = set(values) - set(SLIDERS)
         if unknown:
             raise ValueError(f"unknown initial values {sorted(unknown)}, allowed: {', '.join(SLIDERS)}, "
-                             "stiffness, damping")
+                             f"{', '.join(MODEL_CHOICES)}")
         for name, v in values.items():
             lo, hi = SLIDERS[name][:2]
             if not (isinstance(v, (int, float, np.integer, np.floating)) and lo <= v <= hi):
                 raise ValueError(f"{name}={v!r} is out of the slider's range, allowed range [{lo}, {hi}]")
         init.update(values)
-        if stiffness not in STIFFNESS_MODELS:
-            raise ValueError(f"stiffness={stiffness!r} is not a known stiffness model, allowed: "
-                             f"{', '.join(STIFFNESS_MODELS)}")
-        if damping not in DAMPING_MODELS:
-            raise ValueError(f"damping={damping!r} is not a known damping reading, allowed: "
-                             f"{', '.join(DAMPING_MODELS)}")
+        for n, (options, _, what) in MODEL_CHOICES.items():
+            choice(n, models[n], options, what)
 
         style = {"description_width": "3.2em"}
         lay = widgets.Layout(width="330px")
@@ -289,10 +292,9 @@ class Explorer:
             self.sliders[name] = s
         self.load = widgets.Dropdown(options=list(PAPER_LOADS), value=load, description="load",
                                      style=style, layout=lay)
-        self.stiffness = widgets.Dropdown(options=list(STIFFNESS_MODELS), value=stiffness,
-                                          description="k(t)", style=style, layout=lay)
-        self.damping = widgets.Dropdown(options=list(DAMPING_MODELS), value=damping, description="D(t)",
-                                        style=style, layout=lay)
+        for n, (options, label, _) in MODEL_CHOICES.items():   # self.friction, self.stiffness, self.damping
+            setattr(self, n, widgets.Dropdown(options=list(options), value=models[n], description=label,
+                                              style=style, layout=lay))
         self.current_params()  # invalid initial parameters: the ValueError names the field
 
         self.state = widgets.HTML(layout=widgets.Layout(min_height="1.6em"))
@@ -328,13 +330,13 @@ class Explorer:
         for s in self.sliders.values():
             s.observe(self._on_control, names="value")
         self.load.observe(self._on_load, names="value")
-        self.stiffness.observe(self._on_control, names="value")
-        self.damping.observe(self._on_control, names="value")
+        for n in MODEL_CHOICES:
+            getattr(self, n).observe(self._on_control, names="value")
         self.bif_param.observe(self._on_bif_param, names="value")
         self.bif_button.on_click(lambda _b: self.compute_bifurcation())
         self.bif_canvas.mpl_connect("button_press_event", self._on_bif_click)
 
-        controls = widgets.VBox([self.load, self.stiffness, self.damping,
+        controls = widgets.VBox([self.load, *[getattr(self, n) for n in MODEL_CHOICES],
                                  *[self.sliders[n] for n in SLIDERS]],
                                 layout=widgets.Layout(width="345px", min_width="345px", flex="0 0 auto"))
         view = widgets.VBox([self.state, self._slot(self.canvas), self.info],
@@ -397,9 +399,9 @@ class Explorer:
 
     # ------------------------------------------------------------------------------------- values
     def values(self) -> dict:
-        """Current control values: the sliders (rounded to their steps), load, stiffness, damping."""
+        """Current control values: the sliders (rounded to their steps), load, friction, stiffness, damping."""
         d = {n: _rounded(n, s.value) for n, s in self.sliders.items()}
-        d.update(load=self.load.value, stiffness=self.stiffness.value, damping=self.damping.value)
+        d.update(load=self.load.value, **{n: getattr(self, n).value for n in MODEL_CHOICES})
         return d
 
     def current_params(self):
@@ -414,7 +416,7 @@ class Explorer:
         for n in PARAM_NAMES:
             if n == "Omega" or v[n] != getattr(base, n):
                 ch[n] = v[n]
-        for n in ("stiffness", "damping"):
+        for n in MODEL_CHOICES:
             if v[n] != getattr(base, n):
                 ch[n] = v[n]
         return ch
@@ -592,7 +594,7 @@ class Explorer:
         v = self.values()
         base = paper_params(v["load"])
         opts = [f"--{n} {_fmt(v[n])}" for n in PARAM_NAMES]
-        opts += [f"--{n} {v[n]}" for n in ("stiffness", "damping") if v[n] != getattr(base, n)]
+        opts += [f"--{n} {v[n]}" for n in MODEL_CHOICES if v[n] != getattr(base, n)]
         opts += [f"--{n} {_fmt(v[n])}" for n in ("x0", "v0") if v[n] != 0.0]
         return (f"python -m gearlib state --load {v['load']} {' '.join(opts)} --method fast "
                 f"--transient {self.transient} --periods {self.periods} --json")

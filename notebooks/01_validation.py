@@ -228,12 +228,14 @@ display(efficiency.round(6))
 
 # %%
 power_rows = []
+runs_f = {}  # friction sign -> the run at the nominal set-up
 with plots.style():
     fig = plots.new_figure(figsize=(6.4, 3.0))
     ax = fig.add_subplot()
     for model in ("paper", "dissipative"):
         run = simulate(base.replace(friction=model), transient=transient, periods=periods, method="fast",
-                       steps_per_period=steps_per_period, samples_per_period=256)
+                       steps_per_period=steps_per_period, samples_per_period=1024)
+        runs_f[model] = run                 # also for the energy balance below
         fp = energy.friction_power(run)
         power_rows.append({"friction": model, "mean friction power [W]": fp["mean_W"], "input power [W]": fp["input_W"],
                            "loss fraction": fp["loss_fraction"], "motion": classify(run).label})
@@ -257,9 +259,7 @@ display(pd.DataFrame(power_rows))
 
 # %%
 balance_rows = []
-for model in ("paper", "dissipative"):
-    run = simulate(base.replace(friction=model), transient=transient, periods=periods, method="fast",
-                   steps_per_period=steps_per_period, samples_per_period=1024)
+for model, run in runs_f.items():
     eb = energy.energy_balance(run)
     balance_rows.append({"friction sign": model, **{k: eb[k] for k in ("kinetic", "forcing", "damping", "stiffness",
                                                                   "friction")},

@@ -25,8 +25,8 @@
 # > gear backlash b = 1, force ratio F_m/F_a = 0.5 or 2; namely, the gear system is under lightly or heavily
 # > loaded condition."
 #
-# `paper_params("light")` / `paper_params("heavy")` give that set-up (Fm = 0.1 with Fa = 0.2 / 0.05: only
-# the ratio is printed; see `docs/model.md`). Run headless with `make figures` (publication resolution) or
+# `paper_params("light")` / `paper_params("heavy")` give that set-up (Fa = 0.2 with Fm = 0.1 / 0.4: only
+# the ratio is printed; heavy load read as a heavier load, see `docs/identification.md`). Run headless with `make figures` (publication resolution) or
 # with `GEARLIB_QUICK=1` (reduced resolution, as CI does); figures go to `fig_dir` as PNG and PDF.
 #
 # This notebook is a jupytext pair: `02_speed.py` (percent format) and `02_speed.ipynb` hold the same

@@ -167,13 +167,14 @@ def test_load_case_dropdown_sets_fm_fa(ex):
 
 
 def test_model_dropdowns(ex):
+    ex.friction.value = "dissipative"
     ex.stiffness.value = "rectangular"
     ex.damping.value = "paper"
-    p = paper_params("light").replace(stiffness="rectangular", damping="paper")
+    p = paper_params("light").replace(friction="dissipative", stiffness="rectangular", damping="paper")
     assert ex.params == p
-    assert "stiffness='rectangular', damping='paper'" in ex.reproduce_python()
+    assert "friction='dissipative', stiffness='rectangular', damping='paper'" in ex.reproduce_python()
     _same_motion(ex.motion, _live_motion(ex, p)[1])
-    assert "--stiffness rectangular --damping paper" in ex.reproduce_cli()
+    assert "--friction dissipative --stiffness rectangular --damping paper" in ex.reproduce_cli()
 
 
 def test_bifurcation_diagram_and_a_click_on_it(ex):
