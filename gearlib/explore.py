@@ -98,7 +98,7 @@ LIVE_LLE_PERIODS = 300
 #: Bifurcation panel defaults: points, discarded and recorded periods per point.
 BIFURCATION_POINTS = 201
 BIFURCATION_TRANSIENT = 300
-BIFURCATION_RECORD = 60
+BIFURCATION_PERIODS = 60
 #: Figure sizes [in] and resolution [dpi] (576 x 384 and 736 x 240 pixels).
 FIGSIZE = (7.2, 4.8)
 BIF_FIGSIZE = (9.2, 3.0)
@@ -218,7 +218,7 @@ class Explorer:
     """Explorer(load="light", *, transient=LIVE_TRANSIENT, periods=LIVE_PERIODS,
     samples_per_period=LIVE_SAMPLES_PER_PERIOD, lle_transient=LIVE_LLE_TRANSIENT,
     lle_periods=LIVE_LLE_PERIODS, bifurcation_param="Omega", bifurcation_points=BIFURCATION_POINTS,
-    bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, live=None,
+    bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_periods=BIFURCATION_PERIODS, live=None,
     **values)
 
     The interactive app (see the module docstring). ``values`` set initial slider values (Omega=..., x0=...,
@@ -238,7 +238,7 @@ class Explorer:
     def __init__(self, load="light", *, transient=LIVE_TRANSIENT, periods=LIVE_PERIODS,
                  samples_per_period=LIVE_SAMPLES_PER_PERIOD, lle_transient=LIVE_LLE_TRANSIENT,
                  lle_periods=LIVE_LLE_PERIODS, bifurcation_param="Omega", bifurcation_points=BIFURCATION_POINTS,
-                 bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_record=BIFURCATION_RECORD, live=None,
+                 bifurcation_transient=BIFURCATION_TRANSIENT, bifurcation_periods=BIFURCATION_PERIODS, live=None,
                  **values):
         if load not in PAPER_LOADS:
             raise ValueError(f"load={load!r} is not a paper load case, allowed: {', '.join(PAPER_LOADS)}")
@@ -254,7 +254,7 @@ class Explorer:
         self.lle_transient = int(lle_transient)
         self.lle_periods = int(lle_periods)
         self.bifurcation_transient = int(bifurcation_transient)
-        self.bifurcation_record = int(bifurcation_record)
+        self.bifurcation_periods = int(bifurcation_periods)
         self.params = None
         self.response = None
         self.motion = None
@@ -265,6 +265,8 @@ class Explorer:
         self._bif_status_text = ""
         self._hold = False
 
+        if "bifurcation_record" in values:
+            raise ValueError("Explorer: bifurcation_record= was renamed, use bifurcation_periods=")
         base = paper_params(load)
         init = {n: getattr(base, n) for n in PARAM_NAMES}
         init.update(x0=0.0, v0=0.0)
@@ -625,7 +627,7 @@ class Explorer:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ShortRecordWarning)
             return sweep(params, name, values, transient=self.bifurcation_transient,
-                         periods=self.bifurcation_record, x0=x0, v0=v0, progress=False)
+                         periods=self.bifurcation_periods, x0=x0, v0=v0, progress=False)
 
     def compute_bifurcation(self, param=None, lo=None, hi=None, points=None):
         """compute_bifurcation(param=None, lo=None, hi=None, points=None) -> xarray.Dataset or None
@@ -672,7 +674,7 @@ class Explorer:
                 fig.set_layout_engine("none")
             self.bifurcation_data = ds
             self._bif_status_text = (f"{n} values of {name} in [{lo:g}, {hi:g}], transient "
-                                     f"{self.bifurcation_transient}, {self.bifurcation_record} Poincaré points "
+                                     f"{self.bifurcation_transient}, {self.bifurcation_periods} Poincaré points "
                                      f"each, from (x0, v0) = ({v['x0']:g}, {v['v0']:g}); {elapsed:.2f} s")
             self._sync_marker(force=True)
             return ds

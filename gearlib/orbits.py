@@ -200,17 +200,17 @@ def orbit_points(points, period: int, z, *, steps_per_period: int = STEPS_PER_PE
     return np.stack([r["poincare_X"], r["poincare_V"]], axis=-1), r["extremes"], r["status"]
 
 
-def close_return_guess(points, period: int, x0=0.0, v0=0.0, *, transient: int = TRANSIENT, record: int = None,
+def close_return_guess(points, period: int, x0=0.0, v0=0.0, *, transient: int = TRANSIENT, periods: int = None,
                        steps_per_period: int = STEPS_PER_PERIOD) -> np.ndarray:
-    """close_return_guess(points, period, x0=0.0, v0=0.0, *, transient=500, record=max(64, 4 period),
+    """close_return_guess(points, period, x0=0.0, v0=0.0, *, transient=500, periods=max(64, 4 period),
     steps_per_period=256) -> z0 (P, 2)
 
     Newton's starting guesses from simulation: integrate from (x0, v0) for ``transient`` mesh periods, record
-    ``record`` Poincare points and take the one that returns closest to itself after ``period`` periods
+    ``periods`` Poincare points and take the one that returns closest to itself after ``period`` periods
     (the close-return method; Lathrop & Kostelich, Phys. Rev. A 40 (1989) 4028). On a stable period-n
     orbit that is the orbit itself; on a chaotic attractor, a point shadowing an unstable period-n orbit."""
     n = _check_period(period)
-    rec = max(64, 4 * n) if record is None else integer("record", record, n + 1, 10**6)
+    rec = max(64, 4 * n) if periods is None else integer("periods", periods, n + 1, 10**6)
     transient = integer("transient", transient, 0, 10**7)
     with small_call(len(points) * (transient + rec)):
         res = _engine.run_batch(points, x0, v0, transient=transient, periods=rec, steps_per_period=steps_per_period)

@@ -374,3 +374,8 @@ def test_live_click_message_picks_and_zoom_mode_does_not(live):
     canvas.toolbar.zoom()                                      # off again: picks
     browser_click(0.5)
     assert live.sliders["Omega"].value == 0.5
+
+
+def test_renamed_bifurcation_record_is_refused_with_the_new_name():
+    with pytest.raises(ValueError, match="bifurcation_periods="):
+        explore.Explorer(bifurcation_record=30, live=False)

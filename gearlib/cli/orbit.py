@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 
+from ..engine import STEPS_PER_PERIOD, TRANSIENT
 from .options import add_param_options, params_from_args
 
 ORDER = 40
@@ -52,9 +53,13 @@ def register(subparsers) -> None:
                                           "Without --x0/--v0 the guess comes from simulation from rest.")
     add_param_options(p)
     p.add_argument("--period", type=int, required=True, help="orbit period in mesh periods (1..1024)")
-    p.add_argument("--x0", type=float, help="initial guess X (default: from simulation)")
-    p.add_argument("--v0", type=float, help="initial guess dX/dtau (default: from simulation)")
-    p.add_argument("--transient", type=int, default=500, help="simulated periods before the guess (default 500)")
-    p.add_argument("--steps", type=int, default=256, help="RK4 steps per mesh period (default 256)")
+    p.add_argument("--x0", type=float, help="initial guess X (default: from simulation when --v0 is not given "
+                                             "either, else 0)")
+    p.add_argument("--v0", type=float, help="initial guess dX/dtau (default: from simulation when --x0 is not "
+                                             "given either, else 0)")
+    p.add_argument("--transient", type=int, default=TRANSIENT,
+                   help=f"simulated periods before the guess (default {TRANSIENT})")
+    p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
+                   help=f"RK4 steps per mesh period (default {STEPS_PER_PERIOD})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

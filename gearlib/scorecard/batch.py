@@ -321,4 +321,5 @@ class Batch:
                                          steps_per_period=self.res.steps_per_period)
                 for j, m in zip(js, mult):
                     i = idx[j]
-                    dec[i] = decision(pts_of[i], lle[i], lle_error=err[i], k01=False, multipliers=m)
+                    dec[i] = decision(pts_of[i], lle[i], period_rtol=self.res.numerics.label_rtol, lle_error=err[i],
+                                      k01=False, multipliers=m)   # the same arguments as ``_label``'s call
