@@ -22,10 +22,6 @@ NB_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 #: The figure notebooks: they must exist, as pairs.
 FIGURE_NOTEBOOKS = ("01_validation", "02_speed", "03_damping", "04_backlash")
 #: Notebooks allowed, for now, to have no .py pair, with the reason. Remove the entry when the pair lands.
-UNPAIRED = {
-    "00_explore": "00_explore.ipynb is written by gearlib.explore and is being rewritten as a jupytext pair "
-                  "on branch explore; this exemption applies only while notebooks/00_explore.py does not exist",
-}
 PAIR_FORMATS = "ipynb,py:percent"
 QUICK_LINE = 'quick = os.environ.get("GEARLIB_QUICK") == "1"'
 HELPER = re.compile(r"^\s*(async\s+)?def\s|\blambda\b", re.MULTILINE)
@@ -56,8 +52,6 @@ def test_the_figure_notebooks_are_pairs():
 def test_every_ipynb_has_a_py(ipynb):
     if ipynb.with_suffix(".py") in PAIRS:
         return
-    if ipynb.stem in UNPAIRED:
-        pytest.skip(UNPAIRED[ipynb.stem])
     pytest.fail(f"{ipynb.name} has no jupytext pair {ipynb.stem}.py (percent format, formats: {PAIR_FORMATS})")
 
 
