@@ -159,7 +159,7 @@ for name, kind, n1, n2, ref, text in paper:
     else:
         cands = [(abs(bf.value - ref), bf.value, d) for (nm, d), pth in paths.items() if nm == name
                  for bf in pth.bifurcations if bf.kind == kind and {bf.period_before, bf.period_after} == {n1, n2}]
-    best = min(cands, key=lambda c: c[0]) if cands else None
+    best = min(cands) if cands else None          # the nearest to the paper's value (tuples: distance first)
     table.append({"parameter": name, "bifurcation": kind if kind == "onset of chaos" else f"{kind} P{n1}↔P{n2}",
                   "paper": text, "paper value": ref, "gearlib": float(f"{best[1]:.4g}") if best else np.nan,
                   "path": best[2] if best else "not found",

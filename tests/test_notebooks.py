@@ -19,9 +19,8 @@ import jupytext
 import pytest
 
 NB_DIR = Path(__file__).resolve().parents[1] / "notebooks"
-#: The figure notebooks: they must exist, as pairs.
-FIGURE_NOTEBOOKS = ("01_validation", "02_speed", "03_damping", "04_backlash")
-#: Notebooks allowed, for now, to have no .py pair, with the reason. Remove the entry when the pair lands.
+#: The notebooks that must exist, as pairs: the explorer and the figure notebooks `make figures` runs.
+FIGURE_NOTEBOOKS = ("00_explore", "01_validation", "02_speed", "03_damping", "04_backlash", "05_beyond")
 PAIR_FORMATS = "ipynb,py:percent"
 QUICK_LINE = 'quick = os.environ.get("GEARLIB_QUICK") == "1"'
 HELPER = re.compile(r"^\s*(async\s+)?def\s|\blambda\b", re.MULTILINE)
