@@ -360,6 +360,29 @@ def _bytes_per_point(outputs) -> int:
     return int(sum(int(np.prod(shape, dtype=np.int64)) * dt.itemsize for shape, dt, _ in outputs.values()))
 
 
+#: A run may hold at most this fraction of the machine's memory (``machine_memory``) without a store
+#: (``sweeps.check_memory`` refuses more); with a store, a finished run bigger than it is read back lazily.
+MEMORY_FRACTION = 0.5
+
+
+def machine_memory() -> int:
+    """machine_memory() -> bytes of memory of this machine (or of its cgroup limit, if lower)."""
+    total = 0
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        pass
+    for f in ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"):
+        try:
+            with open(f) as fh:
+                v = fh.read().strip()
+            if v.isdigit() and 0 < int(v) < (total or 1 << 62):
+                total = int(v)
+        except OSError:
+            pass
+    return int(total) or 1 << 34
+
+
 def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="parallel", state=None,
         carry=None, chunk=None, cost_s=None, batched=True, store=None, kind="points", arguments=None,
         inputs=None, scheduler=None, progress=None, desc="points", lazy=None, grace_s=None) -> RunResult:
@@ -399,8 +422,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
     if store is None:
         lazy = False
     elif lazy is None:
-        from .sweeps import machine_memory
-        lazy = 2 * P * _bytes_per_point(outputs) > 0.5 * machine_memory()
+        lazy = 2 * P * _bytes_per_point(outputs) > MEMORY_FRACTION * machine_memory()  # outputs + the Dataset
     if lazy:
         import dask.array  # noqa: F401 - now, not after a stop request (it takes ~0.3 s)
     import numba

@@ -20,7 +20,6 @@ not computed). A sweep that would need more than half of the machine's memory wi
 """
 from __future__ import annotations
 
-import os
 import warnings
 
 import numpy as np
@@ -34,7 +33,7 @@ from .model import FLOAT_FIELDS, Params
 from .validate import choice, integer, numbers, renamed
 
 __all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "RENAMED", "Varied",
-           "ShortRecordWarning", "short_record_message", "memory_per_point", "machine_memory", "check_memory"]
+           "ShortRecordWarning", "short_record_message", "memory_per_point", "check_memory"]
 
 SWEEPABLE = ("Omega", "zeta", "b", "mu", "Fm", "Fa", "phi")
 KEEP_MODES = ("poincare", "series")
@@ -54,7 +53,7 @@ TABLE_COST_S = 5e-3
 MEMORY_FACTOR = 2
 MEMORY_EXTRA = 80
 #: Refuse a run without a store that needs more than this fraction of the machine's memory.
-MEMORY_FRACTION = 0.5
+MEMORY_FRACTION = _executor.MEMORY_FRACTION
 #: The impact names by code + 2 (code -2: not computed, -1: diverged).
 _IMPACT_NAMES = np.array(["not computed", "diverged", *IMPACT_STATES])
 STATUS_MEANING = "0 ok, 1 diverged"
@@ -150,24 +149,6 @@ def _lle_periods(lle):
 
 
 # ----------------------------------------------------------------------------- memory and cost
-def machine_memory() -> int:
-    """machine_memory() -> bytes of memory of this machine (or of its cgroup limit, if lower)."""
-    total = 0
-    try:
-        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):
-        pass
-    for f in ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"):
-        try:
-            with open(f) as fh:
-                v = fh.read().strip()
-            if v.isdigit() and 0 < int(v) < (total or 1 << 62):
-                total = int(v)
-        except OSError:
-            pass
-    return int(total) or 1 << 34
-
-
 def memory_per_point(periods, series_samples=0, lle=False) -> int:
     """memory_per_point(periods, series_samples=0, lle=False) -> bytes a sweep holds per point in memory
     (the outputs of every point, the Dataset built on them and one variable's encoding copy)."""
@@ -186,7 +167,7 @@ def check_memory(n_points, bytes_per_point, store, what="sweep"):
     """check_memory(n_points, bytes_per_point, store, what="sweep"): ValueError (with the estimate and the
     hint to use a store) when a run without a store would need more than MEMORY_FRACTION of the memory."""
     need = int(n_points) * int(bytes_per_point)
-    have = machine_memory()
+    have = _executor.machine_memory()
     if store is None and need > MEMORY_FRACTION * have:
         raise ValueError(f"{what} of {n_points} points needs about {_fmt_bytes(need)} of memory "
                          f"({_fmt_bytes(bytes_per_point)} per point), more than half of this machine's "

@@ -169,8 +169,8 @@ def test_atomic_text_and_bytes(tmp_path):
 
 _MEM = """
 import resource, sys
-import gearlib.sweeps as sw, gearlib.store as st
-sw.machine_memory = lambda: 8 << 20   # a 'machine' of 8 MB: every run here streams through the store
+import gearlib.executor as ex, gearlib.store as st
+ex.machine_memory = lambda: 8 << 20   # a 'machine' of 8 MB: every run here streams through the store
 st.READ_BLOCK_BYTES = 1 << 20         # and reads it back in 1 MB blocks
 from gearlib.cli import main
 rc = main(sys.argv[1:])
