@@ -80,7 +80,7 @@ LLE_CHAOS_FLOOR = 0.002         # chaos bound with a measured error: floor + Z *
 LLE_CHAOS_Z = 3.0
 LLE_DEFAULT_ERROR = (LLE_CHAOS_THRESHOLD - LLE_CHAOS_FLOOR) / LLE_CHAOS_Z
 PERIOD_RTOL = 1e-6              # detect_period: tol = atol + rtol*max(1, spread)
-PERIOD_RTOL_LOOSE = 1e-3        # classify: second try when lle < -LLE_CHAOS_THRESHOLD
+PERIOD_RTOL_LOOSE = 1e-3        # decision: second try when lle < -chaos_bound(...)
 K01_CHAOS_THRESHOLD = 0.5       # 0-1 test split when no LLE is available
 MAX_PERIOD = 64
 CONTRACTION_SIGNIFICANCE = 3.0  # contraction: fall of log d >= 3 x its residual scatter

@@ -35,7 +35,8 @@ __all__ = ["GearPair", "paper_gear"]
 @dataclass(frozen=True)
 class GearPair:
     """GearPair(z1=25, z2=25, module_mm=5.0, face_width_mm=60.0, pressure_angle_deg=20.0,
-    addendum_coef=1.0, dedendum_coef=1.25, I1_kg_mm2=800.0, I2_kg_mm2=800.0, E_GPa=206.0, nu=0.3)
+    addendum_coef=1.0, dedendum_coef=1.25, I1_kg_mm2=800.0, I2_kg_mm2=800.0, E_GPa=206.0, nu=0.3,
+    bore_ratio=0.5)
 
     A standard external involute spur gear pair (no profile shift, standard centre distance).
 

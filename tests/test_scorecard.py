@@ -481,3 +481,8 @@ def test_check_section_fails_on_a_missing_statement_or_a_mismatch_without_cause(
     with pytest.raises(AssertionError, match="without a cause"):
         sc.check_section(broken, "3.2")
     sc.check_section([dict(r, match=False, cause="shifted-window: x") if r["id"] == "O13" else r for r in rows], "3.2")
+
+
+def test_check_section_reads_the_conclusion_alias_as_section_rows_does():
+    rows = [{**s, "computed": "P1", "match": True, "cause": ""} for s in sc.load_statements()]
+    assert sc.check_section(rows, "Conclusion") == sc.section_rows(rows, "Conclusion")

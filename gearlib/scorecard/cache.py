@@ -1,4 +1,4 @@
-"""The on-disk cache of ``evaluate()`` rows for the default set-up, and atomic text files.
+"""The on-disk cache of ``evaluate()`` rows for the default set-up (written atomically by ``files``).
 
 ``make figures`` and the notebooks evaluate the same scorecard several times; the rows of the default
 set-up (``paper_params``, the whole table) are kept in ``CACHE_DIR`` as JSON. The key hashes every source

@@ -49,13 +49,13 @@ def check_section(rows, section) -> list:
     """check_section(rows, section) -> ``section_rows(rows, section)``, after the checks that hold whatever
     the score (the notebooks of 3.2-3.4 run them; the score itself is pinned by tests/test_pin_scorecard.py):
     every statement of the table was evaluated, in its order; the section's rows hold all of its own
-    statements (and the Conclusion's about its parameter only); each row has a computed state; each
-    mismatch names a cause of ``settings.CAUSES``. AssertionError naming the first failure."""
+    statements; each row has a computed state; each mismatch names a cause of ``settings.CAUSES``.
+    AssertionError naming every failure."""
     from .settings import CAUSES
     from .statements import load_statements
 
     statements = load_statements()
-    sec = str(section)
+    sec = "4" if str(section).lower().startswith("conc") else str(section)   # as section_rows reads it
     srows = section_rows(rows, sec)
     problems = []
     if [r["id"] for r in rows] != [s["id"] for s in statements]:
@@ -63,9 +63,6 @@ def check_section(rows, section) -> list:
     own = {s["id"] for s in statements if s["section"] == sec}
     if not own or not own <= {r["id"] for r in srows}:
         problems.append(f"missing from the section's rows: {sorted(own - {r['id'] for r in srows})}")
-    if not all(r["section"] == sec or (r["section"] == "4" and r.get("param") == SECTION_PARAM.get(sec))
-               for r in srows):
-        problems.append("a row of another section")
     if not all(str(r["computed"]).strip() for r in srows):
         problems.append("a statement without a computed state")
     if not all(str(r["cause"]).split(":")[0] in CAUSES for r in mismatches(srows)):

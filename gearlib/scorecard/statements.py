@@ -201,7 +201,7 @@ def stated_states(figure, value=None, *, statements=None) -> dict:
     * value: a ``point`` row whose value list holds it (10 significant digits) or a ``range`` row with
       lo < value < hi (open, as the paper's "0.83 < Omega < 1.04" and as the scorecard checks interior
       points only: Fig. 9 at Omega = 0.83 gives O05, O06, not the ranges O07/O08); ``value=None``: every
-      ``point``, ``range``, ``all`` and ``contains`` row of the figure (``windows``, ``compare`` and the
+      ``point``, ``range``, ``all``, ``contains`` and ``occurs`` row of the figure (``windows``, ``compare`` and the
       Fig. 5 model rows state no single state and are left out).
 
     Returns ``motion``: the stated motion tokens ('P2', 'P4', 'chaos', 'periodic', ...), ``impact``: the
