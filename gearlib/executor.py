@@ -223,41 +223,6 @@ def _local_call(func, points, state, kwargs, threads):
 
 
 # ----------------------------------------------------------------------------- signals
-class _Stop(threading.Event):
-    signum = None
-    at = None
-
-
-@contextlib.contextmanager
-def _stop_on_signals():
-    """While active (main thread only): the first SIGINT / SIGTERM sets the returned event instead of
-    raising, and puts the previous handler back, so a second signal acts as usual."""
-    stop = _Stop()
-    if threading.current_thread() is not threading.main_thread():
-        yield stop
-        return
-    prev = {}
-
-    def handler(signum, frame):
-        stop.signum, stop.at = signum, time.monotonic()
-        stop.set()
-        with contextlib.suppress(Exception):
-            signal.signal(signum, prev.get(signum) or signal.SIG_DFL)
-
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        h = signal.getsignal(sig)
-        if h is signal.SIG_IGN or (sig == signal.SIGTERM and h not in (signal.SIG_DFL, None)):
-            continue  # ignored (a background job) or someone else's handler
-        prev[sig] = h if h is not None else signal.SIG_DFL
-        signal.signal(sig, handler)
-    try:
-        yield stop
-    finally:
-        for sig, h in prev.items():
-            if signal.getsignal(sig) is handler:
-                signal.signal(sig, h)
-
-
 # ----------------------------------------------------------------------------- Dask
 def resolve_scheduler(scheduler):
     """resolve_scheduler(scheduler) -> (client or None, owned): None (local), a ``distributed.Client``, or
@@ -517,7 +482,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
         t0 = time.perf_counter()
         interrupted = None
         try:
-            with _stop_on_signals() as stop:
+            with files.deferred_signals(rearm=True) as stop:
                 if client is None:
                     interrupted = _local_loop(todo, func, args_of, keep, carry, sequential, state, stop, grace_s,
                                               threads, kwargs, prepare)

@@ -20,13 +20,17 @@ import contextlib
 import errno
 import fcntl
 import os
+import signal
 import socket
 import tempfile
+import threading
+import time
 import uuid
 from pathlib import Path
 
 __all__ = ["OutputError", "atomic_path", "write_bytes", "write_text", "write_netcdf", "check_output",
-           "check_directory", "output_state", "lock", "Lock", "TMP_TAG", "LOCK_TAG", "tmp_name"]
+           "check_directory", "output_state", "lock", "Lock", "TMP_TAG", "LOCK_TAG", "tmp_name", "deferred_signals",
+           "SignalStop"]
 
 #: Name parts of the temporary and lock files beside a target ``f.nc``: ``.f.nc.gearlib-tmp-<pid>-<hex>``
 #: and ``.f.nc.gearlib-lock``.
@@ -104,21 +108,32 @@ class _WriteStopped(Exception):
     """Raised between two blocks of a netCDF write after SIGINT / SIGTERM (outside xarray's file locks)."""
 
 
-@contextlib.contextmanager
-def _deferred_signals():
-    """While active (main thread only): SIGINT / SIGTERM set the returned event instead of raising."""
-    import signal
-    import threading
+class SignalStop(threading.Event):
+    """The event ``deferred_signals`` sets: ``signum`` (the signal) and ``at`` (``time.monotonic()``)."""
+    signum = None
+    at = None
 
-    stop = threading.Event()
+
+@contextlib.contextmanager
+def deferred_signals(rearm=False):
+    """deferred_signals(rearm=False) -> context yielding a ``SignalStop``
+
+    While active (main thread only): SIGINT / SIGTERM set the event instead of raising. With ``rearm`` the
+    first signal also puts the previous handler back, so a second one acts as usual (a long run: the
+    first Ctrl-C stops it gracefully, a second one at once). An ignored signal (a background job) and
+    someone else's SIGTERM handler are left alone. On exit the previous handlers are back."""
+    stop = SignalStop()
     if threading.current_thread() is not threading.main_thread():
         yield stop
         return
     prev = {}
 
     def handler(signum, frame):
-        stop.signum = signum
+        stop.signum, stop.at = signum, time.monotonic()
         stop.set()
+        if rearm:
+            with contextlib.suppress(Exception):
+                signal.signal(signum, prev.get(signum) or signal.SIG_DFL)
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         h = signal.getsignal(sig)
@@ -130,7 +145,8 @@ def _deferred_signals():
         yield stop
     finally:
         for sig, h in prev.items():
-            signal.signal(sig, h)
+            if signal.getsignal(sig) is handler:
+                signal.signal(sig, h)
 
 
 def _blocks(ds):
@@ -161,7 +177,7 @@ def write_netcdf(ds, path, **kwargs) -> Path:
     from dask.callbacks import Callback
 
     path = Path(path)
-    with _deferred_signals() as stop:
+    with deferred_signals() as stop:
 
         class _Check(Callback):
             def _pretask(self, key, dsk, state):
