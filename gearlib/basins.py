@@ -41,6 +41,9 @@ SET_RTOL = 1e-3
 NN_FACTOR = 3.0
 #: Recorded Poincare points per cell (default).
 BASIN_PERIODS = 200
+#: Default transient of a basin cell [mesh periods]: longer than a sweep's, since cells start far from
+#: the attractors.
+BASIN_TRANSIENT = 1000
 
 
 def _cell_period(pts):
@@ -111,7 +114,7 @@ def _basin_chunk(points, state, *, x0, v0, transient, periods, steps_per_period)
     return {k: r[k] for k in ("poincare_X", "poincare_V", "final", "status")}
 
 
-def basins(params: Params, X_range, V_range, n: int, *, transient: int = 1000, periods: int = BASIN_PERIODS,
+def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_TRANSIENT, periods: int = BASIN_PERIODS,
            steps_per_period: int = STEPS_PER_PERIOD, store=None, scheduler=None, chunk=None,
            progress=None) -> xr.Dataset:
     """basins(params, X_range, V_range, n, *, transient=1000, periods=200, steps_per_period=256, store=None,

@@ -6,7 +6,8 @@ from __future__ import annotations
 import json
 import math
 
-from .options import add_param_options, add_run_options, params_from_args, run_long
+from ..basins import BASIN_PERIODS, BASIN_TRANSIENT
+from .options import add_param_options, add_run_options, add_solver_options, params_from_args, run_long
 
 ORDER = 60
 
@@ -56,8 +57,7 @@ def register(subparsers) -> None:
                    help="initial X range (default -3 3)")
     p.add_argument("--v-range", type=float, nargs=2, default=(-3.0, 3.0), metavar=("LO", "HI"),
                    help="initial dX/dtau range (default -3 3)")
-    p.add_argument("--transient", type=int, default=1000, help="transient mesh periods (default 1000)")
-    p.add_argument("--periods", type=int, default=200, help="recorded Poincare points (default 200)")
+    add_solver_options(p, transient=BASIN_TRANSIENT, periods=BASIN_PERIODS, steps=None, auto=False)
     add_run_options(p, "basins")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

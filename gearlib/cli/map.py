@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..engine import LLE_PERIODS, LLE_TRANSIENT
-from .options import add_param_options, add_run_options, params_from_args, run_long, transient_option
+from .options import add_param_options, add_run_options, add_solver_options, params_from_args, run_long
 
 ORDER = 70
 
@@ -61,10 +61,7 @@ def register(subparsers) -> None:
     add_param_options(p)
     p.add_argument("--x", required=True, help=f"first axis name:start:stop:num, name in {', '.join(MAP_FIELDS)}")
     p.add_argument("--y", required=True, help="second axis name:start:stop:num")
-    p.add_argument("--transient", type=transient_option, default=500,
-                   help="transient mesh periods, or auto (end each cell's transient once it has converged; "
-                        "default 500)")
-    p.add_argument("--periods", type=int, default=200, help="recorded Poincare points (default 200)")
+    add_solver_options(p, steps=None)
     p.add_argument("--lle-transient", type=int, default=LLE_TRANSIENT,
                    help=f"Lyapunov transient periods of non-periodic cells (default {LLE_TRANSIENT}, as state)")
     p.add_argument("--lle-periods", type=int, default=LLE_PERIODS,

@@ -16,7 +16,8 @@ import sys
 from ..model import DAMPING_MODELS, FLOAT_FIELDS, PAPER_LOADS, paper_params
 from ..friction import FRICTION_MODELS
 from ..stiffness import STIFFNESS_MODELS
-from ..engine import AUTO, transient_arg
+from ..analysis import MAX_PERIOD
+from ..engine import AUTO, PERIODS, STEPS_PER_PERIOD, TRANSIENT, transient_arg
 from ..validate import interval
 
 __all__ = ["PARAM_HELP", "MODEL_OPTIONS", "add_load_option", "add_param_options", "params_from_args",
@@ -174,3 +175,24 @@ def transient_option(text):
         return transient_arg(text if text == AUTO else int(text))
     except ValueError as e:
         raise argparse.ArgumentTypeError(f"{text!r}: an integer >= 0 or {AUTO!r}") from e
+
+
+def add_solver_options(p, *, transient=TRANSIENT, periods=PERIODS, steps=STEPS_PER_PERIOD, auto=True):
+    """add_solver_options(p, *, transient=500, periods=200, steps=256, auto=True): ``--transient`` (mesh
+    periods discarded; with ``auto`` also 'auto': each point until its Poincare points have converged to a
+    periodic orbit, at most ``transient``), ``--periods`` (recorded; None: no such option) and ``--steps``
+    (RK4 steps per mesh period; None: no such option), each with its default in the help."""
+    if auto:
+        p.add_argument("--transient", type=transient_option, default=transient,
+                       help=f"transient mesh periods, or 'auto': each point until its Poincare points have "
+                            f"converged to a periodic orbit, at most {TRANSIENT} (default {transient})")
+    else:
+        p.add_argument("--transient", type=int, default=transient,
+                       help=f"transient mesh periods (default {transient})")
+    if periods is not None:
+        p.add_argument("--periods", type=int, default=periods,
+                       help=f"recorded mesh periods (default {periods}; below {2 * MAX_PERIOD} = 2 x the longest "
+                            "period the classifier looks for, labels are unreliable)")
+    if steps is not None:
+        p.add_argument("--steps", type=int, default=steps,
+                       help=f"RK4 steps per mesh period, at least (more at small Omega; default {steps})")

@@ -6,8 +6,7 @@ from __future__ import annotations
 import json
 import math
 
-from ..engine import STEPS_PER_PERIOD, TRANSIENT
-from .options import add_param_options, params_from_args
+from .options import add_param_options, add_solver_options, params_from_args
 
 ORDER = 40
 
@@ -57,9 +56,6 @@ def register(subparsers) -> None:
                                              "either, else 0)")
     p.add_argument("--v0", type=float, help="initial guess dX/dtau (default: from simulation when --x0 is not "
                                              "given either, else 0)")
-    p.add_argument("--transient", type=int, default=TRANSIENT,
-                   help=f"simulated periods before the guess (default {TRANSIENT})")
-    p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
-                   help=f"RK4 steps per mesh period (default {STEPS_PER_PERIOD})")
+    add_solver_options(p, periods=None, auto=False)   # --transient: the simulation before the guess
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

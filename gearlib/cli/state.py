@@ -11,7 +11,7 @@ import numpy as np
 from ..analysis import classify
 from ..engine import AUTO, PERIODS, STEPS_PER_PERIOD, TRANSIENT, auto_transient, transient_arg
 from ..integrate import METHODS, simulate
-from .options import add_param_options, params_from_args, transient_option
+from .options import add_param_options, add_solver_options, params_from_args
 
 ORDER = 20
 
@@ -56,12 +56,7 @@ def register(subparsers) -> None:
                                           "Parameters default to paper_params(--load).")
     add_param_options(p)
     p.add_argument("--method", choices=METHODS, default="fast", help="integrator (default fast)")
-    p.add_argument("--transient", type=transient_option, default=TRANSIENT,
-                   help=f"transient mesh periods, or 'auto': until the Poincare points have converged to a periodic "
-                        f"orbit, at most {TRANSIENT} (default {TRANSIENT})")
-    p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS})")
-    p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
-                   help=f"RK4 steps per mesh period of the fast method (default {STEPS_PER_PERIOD})")
+    add_solver_options(p)
     p.add_argument("--x0", type=float, default=0.0, help="initial X (default 0)")
     p.add_argument("--v0", type=float, default=0.0, help="initial dX/dtau (default 0)")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -12,10 +12,10 @@ import warnings
 
 import numpy as np
 
-from ..engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT
+from ..engine import START_MODES
 from ..sweeps import KEEP_MODES, SWEEPABLE, ShortRecordWarning, short_record_message, sweep
 from . import CLIError
-from .options import add_param_options, add_run_options, params_from_args, run_long, transient_option
+from .options import add_param_options, add_run_options, add_solver_options, params_from_args, run_long
 
 ORDER = 30
 
@@ -75,14 +75,8 @@ def register(subparsers) -> None:
     p.add_argument("--start", type=float, required=True, help="first value")
     p.add_argument("--stop", type=float, required=True, help="last value")
     p.add_argument("--num", type=int, default=1000, help="number of values (default 1000)")
-    p.add_argument("--transient", type=transient_option, default=TRANSIENT,
-                   help=f"transient mesh periods, or 'auto': each point until its Poincare points have converged "
-                        f"to a periodic orbit, at most {TRANSIENT} (default {TRANSIENT})")
-    p.add_argument("--periods", type=int, default=PERIODS, help=f"recorded mesh periods (default {PERIODS}; "
-                   "below 128 = 2 x the longest period the classifier looks for, labels are unreliable)")
+    add_solver_options(p)
     p.add_argument("--record", type=int, help="renamed: use --periods")
-    p.add_argument("--steps", type=int, default=STEPS_PER_PERIOD,
-                   help=f"RK4 steps per mesh period (default {STEPS_PER_PERIOD})")
     p.add_argument("--init", choices=START_MODES, default="zero", help="initial state of each point (default zero)")
     p.add_argument("--keep", choices=KEEP_MODES, default="poincare", help="what to keep (default poincare)")
     p.add_argument("--lle", action="store_true", help="also compute the largest Lyapunov exponent per point")
