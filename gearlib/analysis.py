@@ -68,7 +68,7 @@ __all__ = [
     "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
     "IMPACT_STATES", "MOTION_KINDS",
     "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
-    "zero_one_test", "Motion", "classify", "sweep_labels", "decide", "decision", "Decision", "unresolved",
+    "zero_one_test", "Motion", "classify", "sweep_labels", "sweep_summary", "IMPACT_TEXT", "decide", "decision", "Decision", "unresolved",
     "n_distinct", "contraction", "Contraction", "chaos_bound", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z",
     "LLE_DEFAULT_ERROR", "CONTRACTION_SIGNIFICANCE", "CONTRACTION_STEADINESS", "CONTRACTION_MIN_POINTS",
     "CONTRACTION_FLOOR", "CONTRACTION_MIN_CYCLES",
@@ -93,6 +93,8 @@ CONVERGED_RTOL = 1e-10          # converged_period: repeat tolerance, relative t
 CONVERGED_WINDOW = 8            # converged_period: at least this many repeats (and at least 2n)
 
 IMPACT_STATES = ("none", "single-sided", "double-sided")
+#: The impact states as figure titles and printed lines say them.
+IMPACT_TEXT = {"none": "no impact", "single-sided": "single-sided impact", "double-sided": "double-sided impact"}
 MOTION_KINDS = ("periodic", "quasi-periodic", "chaotic", "diverged")
 
 
@@ -816,3 +818,29 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
         attrs={"lle_threshold": lle_threshold, "period_rtol": period_rtol, "max_period": max_period,
                "K01_threshold": K01_CHAOS_THRESHOLD},
     )
+
+
+def sweep_summary(sweeps, symbol="") -> tuple:
+    """sweep_summary(sweeps, symbol="") -> (shares DataFrame, {key: text})
+
+    For sweep Datasets ``sweeps`` (key -> Dataset, e.g. per load): the share of the swept values by motion
+    (periodic: ``sweep_labels`` finds a Poincare period up to MAX_PERIOD; non-periodic: none, i.e. chaos or
+    a long transient; no exponent is used) and by impact state (the Dataset's ``impact``), one row per key,
+    rounded to 3 digits; and per key one line with the periods found and where (in the swept parameter,
+    printed as ``symbol``) the non-periodic values lie. Used by notebooks 02-04."""
+    import pandas as pd
+
+    labels = {k: sweep_labels(ds).to_dataframe() for k, ds in sweeps.items()}
+    shares = pd.concat({
+        "motion": pd.DataFrame({k: (lab["period"] > 0).map({True: "periodic", False: "non-periodic"})
+                                .value_counts(normalize=True) for k, lab in labels.items()}).T,
+        "impact": pd.DataFrame({k: ds["impact"].to_series().value_counts(normalize=True)
+                                for k, ds in sweeps.items()}).T,
+    }, axis=1).fillna(0.0).round(3)
+    text = {}
+    for k, lab in labels.items():
+        nonperiodic = lab.index[lab["period"] == 0]
+        where = f" ({symbol} from {nonperiodic.min():.4g} to {nonperiodic.max():.4g})" if len(nonperiodic) else ""
+        text[k] = (f"{k}: periods found {sorted(set(lab['period'][lab['period'] > 0].tolist()))}; non-periodic "
+                   f"at {len(nonperiodic)} of {len(lab)} values{where}")
+    return shares, text

@@ -275,10 +275,9 @@ assert works["paper"] > 0.0 > works["dissipative"], works   # the printed sign f
 # ref. 29 model Y, at the nominal set-up (light load, Ω = 1).
 
 # %%
-variants_d = {"X: dissipative friction": {"friction": "dissipative"}, "P: no friction": {"mu": 0.0, "friction": "none"},
-              "Y: ref. 29 friction": {"friction": "ref29"}}
-runs_d = {name: simulate(base.replace(**ch), transient=transient, periods=fig5_periods, method="fast",
-                         steps_per_period=steps_per_period) for name, ch in variants_d.items()}
+runs_d = {"X: dissipative friction": simulate(base.replace(friction="dissipative"), transient=transient,
+                                             periods=fig5_periods, method="fast", steps_per_period=steps_per_period),
+          **{name: r for name, r in runs.items() if not name.startswith("X")}}   # P and Y as in Fig. 5b
 fig = plots.waveform_comparison(runs_d)
 display(Image(plots.save(fig, f"{fig_dir}/fig05b_dissipative", formats=formats)[0], width=640))
 ptp_d = {name.split(":")[0]: r.x_max - r.x_min for name, r in runs_d.items()}

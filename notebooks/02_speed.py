@@ -36,14 +36,12 @@
 import os
 
 import numpy as np
-import pandas as pd
 from IPython.display import Image, Markdown, display
 
 from gearlib import analysis, classify, paper_params, plots, scorecard, simulate, sweep
 
 # gearlib.plots builds pyplot-free Figures on an Agg canvas, so no display or backend is needed;
 # figures are saved by plots.save and shown here from the saved PNG.
-IMPACT_TEXT = {"none": "no impact", "single-sided": "single-sided impact", "double-sided": "double-sided impact"}
 
 # %% tags=["parameters"]
 quick = os.environ.get("GEARLIB_QUICK") == "1"   # reduced resolution (CI: make test); publication otherwise
@@ -102,19 +100,9 @@ for letter, load in zip("ab", loads):
 # to `classify` and the scorecard, which use the exponent) and by impact state, per load:
 
 # %%
-labels = {load: analysis.sweep_labels(bif[load]).to_dataframe() for load in loads}
-shares = pd.concat({
-    "motion": pd.DataFrame({load: (labels[load]["period"] > 0).map({True: "periodic", False: "non-periodic"})
-                           .value_counts(normalize=True) for load in loads}).T,
-    "impact": pd.DataFrame({load: bif[load]["impact"].to_series().value_counts(normalize=True) for load in loads}).T,
-}, axis=1).fillna(0.0).round(3)
+shares, periods_text = analysis.sweep_summary(bif, "Ω")
 display(shares)
-for load in loads:
-    lab = labels[load]
-    nonperiodic = lab.index[lab["period"] == 0]
-    print(f"{load}: periods found {sorted(set(lab['period'][lab['period'] > 0].tolist()))}; non-periodic at "
-          f"{len(nonperiodic)} of {len(lab)} values"
-          + (f" (Ω from {nonperiodic.min():.4g} to {nonperiodic.max():.4g})" if len(nonperiodic) else ""))
+print("\n".join(periods_text.values()))
 
 # %% [markdown]
 # ## Fig. 7: 3-D frequency spectra versus Ω
@@ -207,7 +195,7 @@ for figure, value, x0, v0, suffix in responses:
     m = classify(r)
     states.append((figure, suffix, value, m))
     start = f" (from X, Ẋ = {x0:g}, {v0:g})" if (x0, v0) != (0.0, 0.0) else ""
-    fig = plots.response_panels(r, title=f"Ω = {value:g}: {m.label}, {IMPACT_TEXT[m.impact]}, λ = {m.lle:.3f}{start}")
+    fig = plots.response_panels(r, title=f"Ω = {value:g}: {m.label}, {analysis.IMPACT_TEXT[m.impact]}, λ = {m.lle:.3f}{start}")
     display(Markdown(f"**Fig. {figure}{suffix}**"))
     display(Image(plots.save(fig, f"{fig_dir}/fig{figure.zfill(2)}{suffix}", formats=formats)[0], width=720))
 

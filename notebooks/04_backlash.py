@@ -34,14 +34,12 @@
 import os
 
 import numpy as np
-import pandas as pd
 from IPython.display import Image, Markdown, display
 
 from gearlib import analysis, classify, paper_params, plots, scorecard, simulate, sweep
 
 # gearlib.plots builds pyplot-free Figures on an Agg canvas, so no display or backend is needed;
 # figures are saved by plots.save and shown here from the saved PNG.
-IMPACT_TEXT = {"none": "no impact", "single-sided": "single-sided impact", "double-sided": "double-sided impact"}
 
 # %% tags=["parameters"]
 quick = os.environ.get("GEARLIB_QUICK") == "1"   # reduced resolution (CI: make test); publication otherwise
@@ -93,19 +91,9 @@ for letter, load in zip("ab", loads):
 # to `classify` and the scorecard, which use the exponent) and by impact state, per load:
 
 # %%
-labels = {load: analysis.sweep_labels(bif[load]).to_dataframe() for load in loads}
-shares = pd.concat({
-    "motion": pd.DataFrame({load: (labels[load]["period"] > 0).map({True: "periodic", False: "non-periodic"})
-                           .value_counts(normalize=True) for load in loads}).T,
-    "impact": pd.DataFrame({load: bif[load]["impact"].to_series().value_counts(normalize=True) for load in loads}).T,
-}, axis=1).fillna(0.0).round(3)
+shares, periods_text = analysis.sweep_summary(bif, "b")
 display(shares)
-for load in loads:
-    lab = labels[load]
-    nonperiodic = lab.index[lab["period"] == 0]
-    print(f"{load}: periods found {sorted(set(lab['period'][lab['period'] > 0].tolist()))}; non-periodic at "
-          f"{len(nonperiodic)} of {len(lab)} values"
-          + (f" (b from {nonperiodic.min():.4g} to {nonperiodic.max():.4g})" if len(nonperiodic) else ""))
+print("\n".join(periods_text.values()))
 
 # %% [markdown]
 # ## Fig. 27: 3-D frequency spectra versus b
@@ -242,7 +230,7 @@ for figure, value in responses:
                  method="fast", steps_per_period=steps_per_period)
     m = classify(r)
     states.append((figure, "", value, m))
-    fig = plots.response_panels(r, title=f"b = {value:g}: {m.label}, {IMPACT_TEXT[m.impact]}, λ = {m.lle:.3f}")
+    fig = plots.response_panels(r, title=f"b = {value:g}: {m.label}, {analysis.IMPACT_TEXT[m.impact]}, λ = {m.lle:.3f}")
     display(Markdown(f"**Fig. {figure}**"))
     display(Image(plots.save(fig, f"{fig_dir}/fig{figure}", formats=formats)[0], width=720))
 

@@ -512,3 +512,21 @@ def test_contraction_needs_three_iterations_and_a_non_expanding_tangent():
     assert A.decision(flip, lle=-0.0006)[:2] == ("periodic", 1)
     assert A.decision(flip, lle=0.005)[:2] == ("periodic", 2)          # the tolerance period, not the limit
     assert A.decision(flip, lle=0.005, lle_error=0.0001)[0] == "chaotic"
+
+
+def test_sweep_summary_shares_and_periods():
+    """analysis.sweep_summary (notebooks 02-04): shares by motion and impact sum to 1 per sweep and agree
+    with sweep_labels and the Dataset's impact; the text names the periods found and the non-periodic span."""
+    import gearlib as gl
+    from gearlib import analysis
+    vals = np.array([0.3, 0.5, 1.2, 1.5])            # light load: P1, P1, P5, chaos
+    ds = gl.sweep(gl.paper_params("light"), "Omega", vals, transient=300, periods=128, progress=False)
+    shares, text = analysis.sweep_summary({"light": ds}, "Ω")
+    lab = analysis.sweep_labels(ds)
+    n_per = int((lab["period"] > 0).sum())
+    assert shares.loc["light", ("motion", "periodic")] == round(n_per / 4, 3)
+    assert abs(shares.loc["light", "motion"].sum() - 1.0) < 1e-9 and abs(shares.loc["light", "impact"].sum() - 1.0) < 1e-9
+    periods = sorted(set(int(p) for p in lab["period"].values if p > 0))
+    assert text["light"].startswith(f"light: periods found {periods}; non-periodic at {4 - n_per} of 4 values")
+    if n_per < 4:
+        assert "(Ω from" in text["light"]
