@@ -42,6 +42,8 @@ def _check_random(seed, m):
     missed = 0
     flagged_only = 0
     reached = 0
+    missed_leaves = 0
+    differ = 0
     for _ in range(m):
         b = 0.05 + np.random.random() * 1.5
         h = 10.0 ** (-3.0 + 2.5 * np.random.random())
@@ -53,18 +55,26 @@ def _check_random(seed, m):
             x0, x1, v0, v1 = -x0, -x1, -v0, -v1
         hs = h * (1.0 / 6.0)
         flag = steps._crosses(x0, x1, v0, v1, hs + hs, b + b, 2.0 * steps.CROSSING_MARGIN * (1.0 + b))
+        _sl, _ol, lo_r, hi_r = steps.region_line(x0, v0, b)
+        leaves = steps._leaves(x0, x1, v0, v1, hs + hs, lo_r, hi_r)
+        differ += leaves != flag
         s, _e1, _e2 = steps._first_crossing(x0, x1, h * v0, h * v1, b, 1e-9)  # what the scalar path splits
         real = _cubic_reaches(x0, x1, v0, v1, h, b, 2000) or not (s < 0.0 or s >= 1.0 - 1e-12)
         reached += real
         missed += real and not flag
+        missed_leaves += real and not leaves
         flagged_only += flag and not real
-    return missed, flagged_only, reached
+    return missed, flagged_only, reached, missed_leaves, differ
 
 
 def test_crossing_test_never_misses_a_cubic_that_reaches_the_kink():
-    missed, flagged_only, reached = _check_random(1, 20000)
+    missed, flagged_only, reached, missed_leaves, differ = _check_random(1, 20000)
     assert reached > 2000  # the random steps are near the kink: many reach it
     assert missed == 0
+    # the region test of the transient pass (steps._leaves, bounds from steps.region_line): the same steps up
+    # to the rounding of the two tests
+    assert missed_leaves == 0
+    assert differ <= 2, differ
     # the hull of the Bernstein coefficients overestimates the turning excursion: some false positives on
     # steps built to turn at the kink, but a small share of the flagged steps
     assert flagged_only < 0.02 * reached, (flagged_only, reached)  # measured: 7 of 2324
@@ -81,8 +91,9 @@ def _count_old_new(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec
         for j in range(S):
             du = grid[j + 1] - grid[j]
             h = du * T
-            xn, vn, _k1 = steps._rk4_plain(x, v, h, b, z2, Fm, Ac, As, K[j, 0], K[j, 1], K[j, 2], D[j, 0], D[j, 1],
-                                           D[j, 2], C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
+            xn, vn, _k1, _x2, _x3, _x4 = steps._rk4_stages(x, v, h, b, z2, Fm, Ac, As, K[j, 0], K[j, 1], K[j, 2],
+                                                           D[j, 0], D[j, 1], D[j, 2], C[j, 0], C[j, 1], C[j, 2],
+                                                           Sn[j, 0], Sn[j, 1], Sn[j, 2])
             if per >= n_trans:
                 s, _e1, _e2 = steps._first_crossing(x, xn, h * v, h * vn, b, 1e-9)
                 real += not (s < 0.0 or s >= 1.0 - 1e-12)
@@ -95,7 +106,7 @@ def _count_old_new(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec
                                               False, ext, xn, vn, True)
             x = xn
             v = vn
-    return real, old, new
+    return real, old, new, x, v
 
 
 def test_redo_steps_on_an_impacting_orbit_are_crossings():
@@ -109,10 +120,43 @@ def test_redo_steps_on_an_impacting_orbit_are_crossings():
     # the same orbit, the old and the new test side by side over the recorded periods
     grid, K, D, C, Sn = engine.step_tables(p)
     T, z2, Fm, Ac, As, b = engine.point_arrays([p])
-    real, old, new = _count_old_new(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn, 300, 100)
+    real, old, new, _x, _v = _count_old_new(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn, 300, 100)
     assert real >= 150
     assert old - real > 0.05 * old           # the old bound fails the criterion here ...
     assert new - real <= 0.05 * new, (new, real)  # ... the new test meets it
+
+
+@pytest.mark.parametrize("params", [HEAVY.replace(Omega=0.5686), LIGHT.replace(Omega=1.2), LIGHT.replace(Omega=2.1)])
+def test_region_pass_has_the_bits_of_the_plain_step_with_f(params):
+    """The vector pass takes f of the start's region at every stage (steps._rk4_region, one FMA instead of
+    the clip) and the region test steps._leaves; the steps it flags are redone with f itself. On impacting
+    orbits (crossings every period) the kernel must give the bits of the plain per-point loop: RK4 with f at
+    every stage, every step through steps.step_point."""
+    grid, K, D, C, Sn = engine.step_tables(params)
+    T, z2, Fm, Ac, As, b = engine.point_arrays([params])
+    real, _old, _new, x, v = _count_old_new(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn,
+                                            100, 60)
+    r = engine.run_batch([params], [0.0], [0.0], transient=100, periods=60)
+    assert real > 30 and r["redo"][0, 1] > 60  # crossings throughout
+    assert r["final"][0, 0] == x and r["final"][0, 1] == v
+
+
+@njit(cache=False)
+def _fma(a, b, c):
+    return steps._fma(a, b, c)
+
+
+def test_region_line_is_f_in_its_region():
+    """f = sl X + ol (one FMA) has the bits of f = X - clip(X, -b, b) for every X of the region."""
+    rng = np.random.default_rng(3)
+    for b in (0.0, 0.1, 1.0, 7.3):
+        for x in np.concatenate([b + rng.random(200) * 5, -b - rng.random(200) * 5, (rng.random(200) - 0.5) * 2 * b,
+                                 [b, -b, 0.0, -0.0]]):
+            for v in (-1.0, 0.0, 1.0):
+                sl, ol, lo_r, hi_r = steps.region_line(x, v, b)
+                y = _fma(sl, x, ol)
+                assert y == steps._f(x, b) and np.signbit(y) == np.signbit(steps._f(x, b))
+                assert lo_r < x < hi_r or x in (b, -b)  # the state lies inside its region's bounds (or on a kink)
 
 
 def _rows_equal(a, b):

@@ -26,6 +26,9 @@ MAX_CROSSINGS_PER_STEP = 8
 #: of the step may touch |X| = b again within ~1e-6 of its start without a physical re-crossing; a real
 #: bounce that short changes the step by O((1e-4 h)^2 |X'|) at most.
 RECROSSING_GAP = 1e-4
+#: Rounding margin of ``_crosses`` (per unit of 1 + b): the hull of the step's cubic is widened by this much so
+#: that rounding in the test itself never hides a crossing that the scalar location would find.
+CROSSING_MARGIN = 1e-12
 
 
 # ----------------------------------------------------------------------------- scalar building blocks
@@ -102,12 +105,14 @@ def _rot(c0, s0, d):
 
 
 @njit(cache=True)
-def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr):
+def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr, ca, sa):
     """One RK4 step from fraction ta to tb of step j (length (tb-ta) h); optionally the tangent (dx, dv),
     with f'(X) = ``dfr`` (0 or 1) throughout: the sub-step lies in one region of f (the crossings split the
     steps), so its tangent uses that region's derivative at every stage, never f' of a stage point that a
     rounding error put on the other side of the kink. Coefficients inside the step: quadratic through the
-    table values; forcing: exact (rotation of the step-start phase)."""
+    table values; forcing: exact (rotation of the step-start phase). (ca, sa): cos and sin of the phase at
+    ta, as the previous sub-step returned them (the table's at ta = 0). Returns (X, X', dX, dX', cos and sin
+    of the phase at tb)."""
     hs = (tb - ta) * h
     tm = 0.5 * (ta + tb)
     # the quadratic through the three table values in power form: c0 + t (c1 + t c2)
@@ -124,7 +129,6 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
     Kb = _fma(tb, _fma(tb, k2, k1), k0)
     Db = _fma(tb, _fma(tb, q2, q1), q0)
     w = 2.0 * math.pi * du
-    ca, sa = _rot(C[j, 0], Sn[j, 0], w * ta)
     cm, sm = _rot(C[j, 0], Sn[j, 0], w * tm)
     if tb == 1.0:  # the step end: exact table values
         cb, sb = C[j, 2], Sn[j, 2]
@@ -134,8 +138,8 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
                                           ca, cm, cb, sa, sm, sb)
     if tangent:
         dxn, dvn = _tangent_stages(dx, dv, hs, z2 * Da, z2 * Dm, z2 * Db, Ka * dfr, Km * dfr, Kb * dfr)
-        return xn, vn, dxn, dvn
-    return xn, vn, dx, dv
+        return xn, vn, dxn, dvn, cb, sb
+    return xn, vn, dx, dv, cb, sb
 
 
 @njit(cache=True, inline="always")
@@ -267,9 +271,6 @@ def _may_cross(xx, xn, vv, vn, h, bb):
     return ((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb)) or _turns_near_kink(xn, vv, vn, h, bb)
 
 
-#: Rounding margin of ``_crosses`` (per unit of 1 + b): the hull of the step's cubic is widened by this much so
-#: that rounding in the test itself never hides a crossing that the scalar location would find.
-CROSSING_MARGIN = 1e-12
 
 
 @njit(cache=True, inline="always")
@@ -314,14 +315,16 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
     (``_region_entered``). f is continuous across |X| = b, so the tangent itself does not jump there (the
     saltation matrix is the identity; docs/model.md)."""
     ta = 0.0
+    ca = C[j, 0]  # cos and sin of the forcing phase at ta
+    sa = Sn[j, 0]
     ext[2] = 0.0
     dfr = 0.0 if _region(x, v, b) == 0 else 1.0
     for it in range(MAX_CROSSINGS_PER_STEP):
         if it == 0 and have_pre and not tangent:
             xn, vn, dxn, dvn = xpre, vpre, dx, dv
         else:
-            xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent,
-                                        dfr)
+            xn, vn, dxn, dvn, _cb, _sb = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As,
+                                                  b, tangent, dfr, ca, sa)
         span = (1.0 - ta) * h
         if it > 0 and not _may_recross(x, xn, v, vn, span, b):
             return xn, vn, dxn, dvn  # the rest of the step stays in one region: nothing more to locate
@@ -339,7 +342,8 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
                 ext[1] = max(ext[1], y)
             return xn, vn, dxn, dvn
         tc = ta + s * (1.0 - ta)
-        x, v, dx, dv = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr)
+        x, v, dx, dv, ca, sa = _sub_rk4(x, v, dx, dv, ta, tc, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent,
+                                        dfr, ca, sa)
         ext[0] = min(ext[0], x)
         ext[1] = max(ext[1], x)
         ext[2] += 1.0
@@ -356,7 +360,8 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
                                -3.0 * K[j, 0] + 4.0 * K[j, 1] - K[j, 2]), K[j, 0])
             dv -= kc * (dfr - dfr_new) * dx * delta
         dfr = dfr_new
-    xn, vn, dxn, dvn = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, dfr)
+    xn, vn, dxn, dvn, _cb, _sb = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
+                                          tangent, dfr, ca, sa)
     return xn, vn, dxn, dvn
 
 
@@ -391,12 +396,53 @@ def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, 
 
 
 @njit(cache=True, inline="always")
-def _rk4_plain(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
-    """Classical RK4 step of eq. (17) with table coefficients (start, midpoint, end of the step):
-    (X, X', k1), see ``_rk4_stages``."""
-    xn, vn, k1, _x2, _x3, _x4 = _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1,
-                                            C0, Cm, C1, S0, Sm, S1)
-    return xn, vn, k1
+def _rk4_region(xx, vv, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1):
+    """``_rk4_core`` with f(X) of one region of eq. (16) at every stage: f = sl X + ol (one FMA) with
+    (sl, ol) = (1, -b) above +b, (1, b) below -b, (0, 0) in the dead zone (``region_line``). Inside its
+    region this is bit for bit ``_f`` (fma(1, x, -b) = x - b, fma(0, x, 0) = +0 = x - x), so a step whose
+    cubic stays in the region of its start (``_crosses`` false) gets the bits of ``_rk4_core`` unless a
+    stage point strays over the kink; the steps ``_crosses`` flags are redone with ``_rk4_core``.
+    Returns (X, X')."""
+    k1 = _fma(-K0, _fma(sl, xx, ol), _fma(-c0, vv, g0))
+    x2 = _fma(hh, vv, xx)
+    v2 = _fma(hh, k1, vv)
+    k2 = _fma(-Km, _fma(sl, x2, ol), _fma(-cm, v2, gm))
+    x3 = _fma(hh, v2, xx)
+    v3 = _fma(hh, k2, vv)
+    k3 = _fma(-Km, _fma(sl, x3, ol), _fma(-cm, v3, gm))
+    x4 = _fma(h, v3, xx)
+    v4 = _fma(h, k3, vv)
+    k4 = _fma(-K1, _fma(sl, x4, ol), _fma(-c1, v4, g1))
+    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv)
+
+
+@njit(cache=True, inline="always")
+def region_line(x, v, b):
+    """(sl, ol, lo, hi) for a state (X, X') = (x, v) in the region of f given by ``_region``: f = sl X + ol
+    there (``_rk4_region``), and the bounds of ``_leaves`` (the region's ends, moved inwards by the rounding
+    margin CROSSING_MARGIN (1 + b)): (1, -b, b + m, inf) above +b, (1, b, -inf, -b - m) below -b,
+    (0, 0, -b + m, b - m) in the dead zone."""
+    r = _region(x, v, b)
+    m = CROSSING_MARGIN * (1.0 + b)
+    if r > 0:
+        return 1.0, 0.0 - b, b + m, math.inf  # 0 - b: +0 for b = 0 (-b would be -0, f(-0) = -0 + -0 = -0)
+    if r < 0:
+        return 1.0, b, -math.inf, -b - m
+    return 0.0, 0.0, -b + m, b - m
+
+
+@njit(cache=True, inline="always")
+def _leaves(xx, xn, vv, vn, h3, lo_r, hi_r):
+    """True if the cubic Hermite interpolant H of the step (as ``_crosses``) can leave the region of its start,
+    whose ends (with the margin) are lo_r, hi_r (``region_line``): its convex hull [lo, hi] of the Bernstein
+    coefficients xx, xx + h vv/3, xn - h vn/3, xn reaches lo_r or hi_r. The same steps as ``_crosses`` up to
+    the rounding of the two tests (the hull contains the start, so it meets +-b iff it leaves the start's
+    region); two compares instead of five operations. NaN: False (as ``_crosses``)."""
+    p1 = _fma(h3, vv, xx)
+    p2 = _fma(-h3, vn, xn)
+    lo = min(min(xx, xn), min(p1, p2))
+    hi = max(max(xx, xn), max(p1, p2))
+    return (lo <= lo_r) | (hi >= hi_r)
 
 
 @njit(cache=True, inline="always")

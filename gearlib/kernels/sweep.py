@@ -1,21 +1,28 @@
 """The sweep kernel: many points integrated together on the phase grid (``run_points``).
 
 All points advance together, the inner loop over points (vectorised by LLVM: 8 points per AVX-512
-instruction), in parallel over chunks of points. Per step every point takes the plain RK4 step and the
-branch-free crossing test ``steps._crosses`` (can the step's cubic Hermite reach |X| = b?); only those
-steps are redone by the scalar path (``steps.step_point``: locate the crossing and split the step).
-Every point is computed by the same arithmetic whatever the chunking, vector width or thread count, so
-results are bit-identical.
+instruction), in parallel over chunks of points. Per step every point takes the RK4 step with f(X) of the
+region its step starts in (``steps._rk4_region``: f = sl X + ol, one FMA instead of the clip; (sl, ol) and
+the region's ends are per-lane arrays kept by ``steps.region_line``) and the branch-free region test
+``steps._leaves`` (can the step's cubic Hermite leave that region, i.e. reach |X| = b?). Only those steps
+go to the scalar path: redone from their start with f itself (``_clip_step``, the bits of
+``steps._rk4_stages``), the crossing located and the step split (``steps.step_point``), the lane's region
+updated. Inside its region f = sl X + ol has the bits of f, so a step that stays in its region has the
+bits of the plain step (unless an RK4 stage point strays over the kink while the cubic does not: 3 points
+of the six 1000-point paper diagrams, all chaotic, docs/engine.md). Every point is computed by the same
+arithmetic whatever the chunking, vector width or thread count, so results are bit-identical.
 
-The vector pass is kept lean (docs/engine.md): -b, 2b and the test's margin are per-point arrays made once
-per chunk; 2 zeta D is one scalar per step when the chunk shares zeta; the sin(phi) term of the forcing is
-left out when every point has phi = 0 (As = 0: the same bits, fma(-0, S, Fm) = Fm); the step start of
-every point is stored unconditionally (a store port is free, a masked store costs vector instructions).
+The vector pass is kept lean (docs/engine.md): 2 zeta D is one scalar per step when the chunk shares zeta;
+the sin(phi) term of the forcing is left out when every point has phi = 0 (As = 0: the same bits,
+fma(-0, S, Fm) = Fm); the step start of every point is stored unconditionally (a store port is free, a
+masked store costs vector instructions).
 
 In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside a step that
 turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it was
 given before the new test): the vector pass marks those steps and the scalar path evaluates, for those
-without a crossing, the turning point only.
+without a crossing, the turning point only. A step that may leave its region leaves its end out of the
+vector pass's extremes; the scalar path puts in what the plain step gave (its end and end load), then the
+located crossings.
 """
 from __future__ import annotations
 
@@ -23,8 +30,8 @@ import numpy as np
 from numba import njit, prange
 
 from .grid import CHUNK_LANES
-from .steps import (CROSSING_MARGIN, DIVERGENCE_LIMIT, _crosses, _f, _first_crossing, _fma, _herm, _may_cross,
-                    _rk4_core, _turns_near_kink, step_point)
+from .steps import (DIVERGENCE_LIMIT, _f, _first_crossing, _leaves, _fma, _herm, _may_cross,
+                    _rk4_core, _rk4_region, _turns_near_kink, region_line, step_point)
 
 
 #: Lanes per chunk are padded to a multiple of this (LLVM's vector loop takes 2 x 8 points per iteration).
@@ -59,7 +66,7 @@ def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1
 
 
 @njit(cache=True, inline="always")
-def _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, zu, phi0):
+def _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, zu, phi0):
     """Transient periods, one point: the RK4 step and the crossing test; True if the step may cross.
     Per-point arrays: T, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As; tb = the step's scalars
     (its length du in mesh periods and du/2, 2 zeta D if shared, K, D, cos and sin at the step's start,
@@ -76,21 +83,23 @@ def _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, 
     hs = h * (1.0 / 6.0)
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
                                      C0, Cm, C1, S0, Sm, S1)
-    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bl[p], nbl[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    xn, vn = _rk4_region(xx, vv, h, hh, hs, sl[p], ol[p], c0, cm, c1, g0, gm, g1, K0, Km, K1)
     x[p] = xn
     v[p] = vn
-    cc = _crosses(xx, xn, vv, vn, hs + hs, b2l[p], m2l[p])
+    cc = _leaves(xx, xn, vv, vn, hs + hs, lr[p], hr[p])
     cand[p] = cc
     return cc
 
 
 @njit(cache=True, inline="always")
-def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, zu, phi0):
-    """Recorded periods, one point: ``_lane_plain`` (-b and 2b derived here: LLVM does not vectorise
-    the loop with all those arrays and these four more) plus the node extremes of X and of the
-    load Fk = K f(X) just after the step's start and just before its end; cand bit 1 marks a step whose X'
-    changes sign near the kink by the bound ``steps._turns_near_kink`` (the scalar path puts its turning
-    point into the extremes). True if either bit is set."""
+def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, zu,
+              phi0):
+    """Recorded periods, one point: ``_lane_plain`` plus the node extremes of X and of the load Fk = K f(X)
+    just after the step's start and just before its end, with f of the start's region; a step that may leave
+    the region (cand bit 0) leaves its end out of the extremes (the scalar path redoes it with f itself and
+    puts in what this pass took before: its end and end load, then the located crossings). cand bit 1 marks
+    a step whose X' changes sign near the kink by the bound ``steps._turns_near_kink`` (the scalar path puts
+    its turning point into the extremes). True if either bit is set."""
     du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     xx = x[p]
     vv = v[p]
@@ -101,70 +110,91 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl
     hh = hdu * T
     hs = h * (1.0 / 6.0)
     bb = bl[p]
-    nb = -bb
+    s_ = sl[p]
+    o_ = ol[p]
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
                                      C0, Cm, C1, S0, Sm, S1)
-    xn, vn, k1, f0 = _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    xn, vn = _rk4_region(xx, vv, h, hh, hs, s_, o_, c0, cm, c1, g0, gm, g1, K0, Km, K1)
     x[p] = xn
     v[p] = vn
-    fk = K1 * (xn - max(nb, min(xn, bb)))   # load just before the end of the step
-    fk0 = K0 * f0                           # and just after its start (after a stiffness jump)
-    xmin[p] = min(xmin[p], xn)
-    xmax[p] = max(xmax[p], xn)
-    fmin[p] = min(fmin[p], min(fk, fk0))
-    fmax[p] = max(fmax[p], max(fk, fk0))
-    cc = _crosses(xx, xn, vv, vn, hs + hs, bb + bb, m2l[p])
+    cc = _leaves(xx, xn, vv, vn, hs + hs, lr[p], hr[p])
+    fk0 = K0 * _fma(s_, xx, o_)             # load just after the step's start (after a stiffness jump)
+    fk = K1 * _fma(s_, xn, o_)              # and just before its end (in the region: f itself)
+    xlo = np.inf if cc else xn
+    xhi = -np.inf if cc else xn
+    fke = fk0 if cc else fk
+    xmin[p] = min(xmin[p], xlo)
+    xmax[p] = max(xmax[p], xhi)
+    fmin[p] = min(fmin[p], min(fke, fk0))
+    fmax[p] = max(fmax[p], max(fke, fk0))
     # steps._turns_near_kink (the same arithmetic without its short-circuit "and")
     turn = (vv * vn <= 0.0) & (abs(abs(xn) - bb) <= 2.0 * h * (abs(vv) + abs(vn)))
     cand[p] = np.uint8(cc) | (np.uint8(turn) << np.uint8(1))
     return cc | turn
 
+
 @njit(cache=True, inline="always")
-def _plain_zu_phi0(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0):
+    """The step of point p from its start (xs, vs) with f itself at every stage: the bits of the recorded
+    pass (``_lane_rec``) and of ``steps._rk4_stages``."""
+    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
+    T = Tl[p]
+    h = du * T
+    hh = hdu * T
+    hs = h * (1.0 / 6.0)
+    bb = bl[p]
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
+                                     C0, Cm, C1, S0, Sm, S1)
+    xn, vn, _k1, _f0 = _rk4_core(xs[p], vs[p], h, hh, hs, bb, -bb, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    return xn, vn
+
+
+@njit(cache=True, inline="always")
+def _plain_zu_phi0(n, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, True)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, True)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _plain_zu(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _plain_zu(n, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, True, False)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, False)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _plain_gen(n, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb):
+def _plain_gen(n, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb, False, False)
+        anyc |= _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, False, False)
     return anyc
 
 
 
 @njit(cache=True, inline="always")
-def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, True)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, True)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb, True, False)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, False)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb):
+def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl, tb,
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
                           False, False)
     return anyc
 
@@ -218,14 +248,15 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
         xs = np.empty(m)  # the start of the current step (the scalar path redoes a step from it)
         vs = np.empty(m)
         nbl = np.empty(m)
-        b2l = np.empty(m)
-        m2l = np.empty(m)
+        sl = np.empty(m)  # f(X) = sl X + ol in the region of the lane's state (steps._rk4_region)
+        ol = np.empty(m)
+        lr = np.empty(m)  # the ends of that region, for steps._leaves
+        hr = np.empty(m)
         zu = True
         phi0 = True
         for p in range(m):
             nbl[p] = -bl[p]
-            b2l[p] = 2.0 * bl[p]
-            m2l[p] = 2.0 * CROSSING_MARGIN * (1.0 + bl[p])
+            sl[p], ol[p], lr[p], hr[p] = region_line(x[p], v[p], bl[p])
             zu = zu and zl[p] == zl[0]
             phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
         nw = m // 8
@@ -236,7 +267,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
         xmax = np.empty(m)
         fmin = np.empty(m)
         fmax = np.empty(m)
-        redo = np.zeros((n, 3), np.int64)
+        redo = np.zeros((m, 3), np.int64)
         ext = np.empty(3)
         for per in range(n_trans + n_rec):
             rec = per >= n_trans
@@ -272,30 +303,43 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 tb = (du, 0.5 * du, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                 if rec:
                     if zu and phi0:
-                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl,
+                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl,
                                             asl, tb)
                     elif zu:
-                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
+                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl,
                                        tb)
                     else:
-                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, m2l, zl, fl, acl, asl,
+                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl,
                                         tb)
                 elif zu and phi0:
-                    anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb)
                 elif zu:
-                    anyc = _plain_zu(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_zu(m, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb)
                 else:
-                    anyc = _plain_gen(m, x, v, xs, vs, cand, Tl, bl, nbl, b2l, m2l, zl, fl, acl, asl, tb)
+                    anyc = _plain_gen(m, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb)
                 if anyc:  # scalar path: locate crossings and split those steps
                     for w in range(nw):
                         if cw[w] == 0:
                             continue
-                        for p in range(8 * w, min(8 * w + 8, n)):
+                        for p in range(8 * w, 8 * w + 8):
                             flag = cand[p]
                             if flag == 0 or dead[p]:
                                 continue
                             h = du * Tl[p]
                             bb = bl[p]
+                            if flag & 1:
+                                # the vector pass took f of the start's region (steps._rk4_region); redo the step
+                                # with f itself, as the crossing location expects, and put into the extremes
+                                # what the vector pass leaves out for these steps: the end and its load
+                                xe, ve = _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0)
+                                x[p] = xe
+                                v[p] = ve
+                                if rec:
+                                    fk = K1 * _f(xe, bb)
+                                    xmin[p] = min(xmin[p], xe)
+                                    xmax[p] = max(xmax[p], xe)
+                                    fmin[p] = min(fmin[p], fk)
+                                    fmax[p] = max(fmax[p], fk)
                             if flag == 2:
                                 # the step turns near the kink (steps._turns_near_kink), no crossing: the scalar
                                 # location would return the vector result and put the cubic's turning point
@@ -339,6 +383,11 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                 if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
                                     fmin[p] = min(fmin[p], 0.0)
                                     fmax[p] = max(fmax[p], 0.0)
+                    for w in range(nw):  # the region of every redone lane's new state
+                        if cw[w] != 0:
+                            for p in range(8 * w, 8 * w + 8):
+                                if cand[p] != 0:
+                                    sl[p], ol[p], lr[p], hr[p] = region_line(x[p], v[p], bl[p])
                 if s_on:
                     while q < Q and sj[q] == j:
                         th = sth[q]
@@ -361,6 +410,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 if dead[p]:
                     x[p] = 0.0
                     v[p] = 0.0
+                    sl[p], ol[p], lr[p], hr[p] = region_line(0.0, 0.0, bl[p])
         for p in range(n):
             out_status[lo + p] = 1 if dead[p] else 0
             out_final[lo + p, 0] = x[p] if not dead[p] else np.nan
