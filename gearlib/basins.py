@@ -27,9 +27,10 @@ import xarray as xr
 from . import engine as _engine
 from . import executor as _executor
 from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period
-from .kernels import DIVERGENCE_LIMIT, numba_threads
+from .kernels import DIVERGENCE_LIMIT
 from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, Points
 from .model import Params
+from .sweeps import cost_per_point, params_attrs
 from .validate import integer, number
 
 __all__ = ["basins", "group_attractors", "SET_RTOL", "NN_FACTOR"]
@@ -156,7 +157,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
         pts, _basin_chunk, kwargs=settings, per_point={"x0": gx.ravel(), "v0": gv.ravel()},
         outputs={"poincare_X": ((periods,), np.float64, np.nan), "poincare_V": ((periods,), np.float64, np.nan),
                  "final": ((2,), np.float64, np.nan), "status": ((), np.int64, -2)},
-        cost_s=(transient + periods) * steps_per_period * _engine.STEP_COST_S / numba_threads(), chunk=chunk,
+        cost_s=cost_per_point(transient, periods, steps_per_period), chunk=chunk,
         store=store, kind="basins", inputs={"X0": gx.ravel(), "V0": gv.ravel()},
         arguments=dict(params=params.as_dict(), X_range=[float(X0[0]), float(X0[-1])],
                        V_range=[float(V0[0]), float(V0[-1])], n=n, **settings),
@@ -200,7 +201,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
          "fraction": ("k", frac), "cell": ("k", np.asarray(reps, int)),
          "points_X": (("k", "sample"), PX), "points_V": (("k", "sample"), PV)},
         coords={"X0": X0, "V0": V0, "k": np.arange(m)})
-    ds.attrs = {key: (v if isinstance(v, (int, float, str)) else str(v)) for key, v in params.as_dict().items()}
+    ds.attrs = params_attrs(params)
     ds.attrs.update(transient=transient, periods=periods, steps_per_period=steps_per_period,
                     rule="Poincare sets: periodic sets within SET_RTOL of the spread, clouds within NN_FACTOR "
                          "nearest-neighbour spacings", SET_RTOL=SET_RTOL, NN_FACTOR=NN_FACTOR)

@@ -26,8 +26,8 @@ from . import engine as _engine
 from . import executor as _executor
 from .analysis import IMPACT_STATES, MAX_PERIOD, MOTION_KINDS, PERIOD_RTOL, decide, impact_codes
 from .engine import LLE_PERIODS, LLE_TRANSIENT, PERIODS, POINT_FIELDS, STEPS_PER_PERIOD, TRANSIENT, Points
-from .kernels import numba_threads
 from .model import FLOAT_FIELDS, Params, paper_params
+from .sweeps import cost_per_point, params_attrs
 from .validate import choice, integer, number
 
 __all__ = ["motion_map", "operating_map", "axis", "strict_periods", "benchmark_map", "MAP_FIELDS"]
@@ -36,6 +36,10 @@ __all__ = ["motion_map", "operating_map", "axis", "strict_periods", "benchmark_m
 MAP_FIELDS = POINT_FIELDS
 #: Averaging periods of the exponent in ``benchmark_map`` (as ``sweeps.SWEEP_LLE_PERIODS``).
 BENCH_LLE_PERIODS = 300
+#: Cost model of a cell (``sweeps.cost_per_point``, estimates only): one period of the exponent's
+#: lle_transient + lle_periods costs this many plain periods on average (Benettin's tangent steps on the
+#: non-periodic cells, the ~30 times cheaper Floquet exponent on the periodic ones).
+MAP_LLE_STEP_FACTOR = 2.5
 
 
 def axis(spec) -> tuple:
@@ -164,9 +168,8 @@ def motion_map(params: Params, x, y, *, transient: int = TRANSIENT, periods: int
     pts = Points.of(params, **{xn: gx.ravel(), yn: gy.ravel()})
     settings = dict(x0=x0, v0=v0, transient=transient, periods=periods, lle_transient=lle_transient,
                     lle_periods=lle_periods, steps_per_period=steps_per_period)
-    n_trans = TRANSIENT if transient == _engine.AUTO else transient   # "auto": at most TRANSIENT periods
-    cost = ((n_trans + periods + 2.5 * (lle_transient + lle_periods)) * steps_per_period * _engine.STEP_COST_S
-            / numba_threads())
+    cost = cost_per_point(transient, periods, steps_per_period, lle_transient + lle_periods,
+                          lle_factor=MAP_LLE_STEP_FACTOR)
     arguments = dict(params={k: v for k, v in params.as_dict().items() if k not in (xn, yn)}, x=xn, y=yn, **settings)
     build = lambda run: _dataset(params, pts, run, xn, xv, yn, yv, settings)  # noqa: E731
     try:
@@ -200,7 +203,7 @@ def _dataset(params, pts, run, xn, xv, yn, yv, settings):
                      "Fk_min": (dims, ext[:, 2].reshape(shape)), "Fk_max": (dims, ext[:, 3].reshape(shape)),
                      "status": (dims, status.reshape(shape))},
                     coords={xn: xv, yn: yv})
-    ds.attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
+    ds.attrs = params_attrs(params)
     ds.attrs.update(x=xn, y=yn, **settings, complete=int(run.complete),
                     lle_method="Floquet exponent where the points repeat, else Benettin from the final state")
     ds["lle"].attrs["units"] = "per unit dimensionless time tau"

@@ -33,7 +33,8 @@ from .model import FLOAT_FIELDS, Params
 from .validate import choice, integer, numbers, renamed
 
 __all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "RENAMED", "Varied",
-           "ShortRecordWarning", "short_record_message", "memory_per_point", "check_memory"]
+           "ShortRecordWarning", "short_record_message", "memory_per_point", "check_memory", "cost_per_point",
+           "params_attrs"]
 
 SWEEPABLE = ("Omega", "zeta", "b", "mu", "Fm", "Fa", "phi")
 KEEP_MODES = ("poincare", "series")
@@ -140,6 +141,12 @@ def _b_of(points, swept):
     return points.field("b") if "b" in swept else float(points.base.b)
 
 
+def _solver_args(transient, periods, steps_per_period, x0, v0) -> tuple:
+    """(transient, periods, steps_per_period, x0, v0) of a sweep, validated."""
+    return (_engine.transient_arg(transient), integer("periods", periods, 1, 10**6),
+            integer("steps_per_period", steps_per_period, 8, 65536), *_engine.check_state(x0, v0))
+
+
 def _lle_periods(lle):
     if lle is True:
         return SWEEP_LLE_PERIODS
@@ -175,16 +182,23 @@ def check_memory(n_points, bytes_per_point, store, what="sweep"):
     return need
 
 
-def _cost_per_point(transient, periods, S, n_lle, sequential, tables):
-    """Estimated seconds per point on this machine (chunk sizes and the progress decision only)."""
+def cost_per_point(transient, periods, steps_per_period, lle_periods=0, *, lle_factor=LLE_STEP_FACTOR,
+                   sequential=False, tables=False) -> float:
+    """cost_per_point(transient, periods, steps_per_period, lle_periods=0, *, lle_factor=5.0, sequential=False,
+    tables=False) -> estimated seconds per point on this machine (chunk sizes and the progress decision only;
+    results never depend on it), the cost model of sweeps, maps and basins: (transient + periods) x
+    steps_per_period steps (transient="auto": at most TRANSIENT periods) and lle_periods x steps_per_period
+    tangent steps of ``lle_factor`` steps each, at ``engine.STEP_COST_S`` per step shared by the numba
+    threads, or SEQ_STEP_COST_S for a point alone in a kernel call (``sequential`` start modes and table
+    fields); plus TABLE_COST_S for the coefficient tables of a table field (``tables``)."""
     from .kernels import numba_threads
 
     threads = max(1, numba_threads())
     tr = transient if isinstance(transient, (int, np.integer)) else TRANSIENT  # e.g. transient="auto"
-    steps = (tr + periods) * S
+    steps = (tr + periods) * steps_per_period
     alone = sequential or tables
     c = steps * (SEQ_STEP_COST_S if alone else _engine.STEP_COST_S / threads)
-    c += n_lle * S * LLE_STEP_FACTOR * (SEQ_STEP_COST_S if alone else _engine.STEP_COST_S / threads)
+    c += lle_periods * steps_per_period * lle_factor * (SEQ_STEP_COST_S if alone else _engine.STEP_COST_S / threads)
     return c + (TABLE_COST_S if tables else 0.0)
 
 
@@ -199,7 +213,7 @@ def _chunk(points, state, *, x0, v0, transient, periods, steps_per_period, sampl
     kw = dict(transient=transient, periods=periods, steps_per_period=steps_per_period,
               samples_per_period=samples_per_period, series_periods=series_periods, warn=False)
     if order == "parallel":
-        r = _engine.run_batch(points, np.full(n, x0), np.full(n, v0), **kw)
+        r = _engine.run_batch(points, x0, v0, **kw)
     else:
         take = points.take if hasattr(points, "take") else (lambda sl: points[sl])
         parts = [None] * n
@@ -207,7 +221,7 @@ def _chunk(points, state, *, x0, v0, transient, periods, steps_per_period, sampl
         for i in (range(n) if order == "forward" else range(n - 1, -1, -1)):
             ri = _engine.run_batch(take(slice(i, i + 1)), np.array([x]), np.array([v]), **kw)
             parts[i] = ri
-            x, v = ri["final"][0] if ri["status"][0] == 0 else (float(x0), float(v0))
+            x, v = _restart(ri, 0, x0, v0)
         r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     out = {k: r[k] for k in ("poincare_X", "poincare_V", "extremes", "status", "final")}
     if transient == _engine.AUTO:
@@ -220,13 +234,16 @@ def _chunk(points, state, *, x0, v0, transient, periods, steps_per_period, sampl
     return out
 
 
+def _restart(result, i, x0, v0):
+    """The start state after point i of a path (a sequential sweep): its final state, or (x0, v0) when it
+    diverged."""
+    return result["final"][i] if result["status"][i] == 0 else (float(x0), float(v0))
+
+
 def _carry(result, *, x0, v0, order, **_):
-    """The start state of the next chunk of a sequential sweep: the final state of the chunk's last point
-    (in path order), or (x0, v0) when it diverged."""
-    i = -1 if order == "forward" else 0
-    if result["status"][i] == 0:
-        return result["final"][i]
-    return float(x0), float(v0)
+    """The start state of the next chunk of a sequential sweep: ``_restart`` after the chunk's last point (in
+    path order)."""
+    return _restart(result, -1 if order == "forward" else 0, x0, v0)
 
 
 def _outputs(periods, nsq, n_lle, auto=False):
@@ -286,7 +303,7 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
     ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(periods)))
     from . import store as _store
 
-    attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
+    attrs = params_attrs(params)
     attrs.update(settings)
     attrs["swept"] = ",".join(dims)
     attrs["status_meaning"] = STATUS_MEANING if run.complete else \
@@ -301,6 +318,13 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
     if "u" in ds.coords:
         ds["u"].attrs["long_name"] = "mesh phase since the start of the series"
     return ds
+
+
+def params_attrs(params) -> dict:
+    """params_attrs(params) -> {field: value}: every field of ``params`` (``Params.as_dict``) as a Dataset
+    attribute, a value netCDF cannot hold as one (the gear) as its str; the parameter attributes of sweeps,
+    maps and basins."""
+    return {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in params.as_dict().items()}
 
 
 def _finished_part(ds, run, dim, row_len):
@@ -365,13 +389,10 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
     values = _values(name, values)
     choice("start", start, START_MODES, "start mode")
     choice("keep", keep, KEEP_MODES, "keep mode")
-    transient = _engine.transient_arg(transient)
-    periods = integer("periods", periods, 1, 10**6)
-    S = integer("steps_per_period", steps_per_period, 8, 65536)
+    transient, periods, S, x0, v0 = _solver_args(transient, periods, steps_per_period, x0, v0)
     Q = integer("samples_per_period", samples_per_period, 4, 4096)
     series_periods = integer("series_periods", series_periods, 1, 10**6)
     n_lle = _lle_periods(lle)
-    x0, v0 = _engine.check_state(x0, v0)
     points = _points(params, **{name: values})
     n_series = min(series_periods, periods) if keep == "series" else 0
     check_memory(values.size, memory_per_point(periods, n_series * Q, bool(n_lle)), store, "sweep")
@@ -394,7 +415,7 @@ def sweep(params: Params, name: str, values, transient: int = TRANSIENT, periods
         return _dataset(run, (name,), {name: values}, (values.size,), b, params, settings, Q, keep)
 
     alone = order != "parallel" or isinstance(points, Varied)
-    cost = _cost_per_point(transient, periods, S, n_lle, alone, isinstance(points, Varied))
+    cost = cost_per_point(transient, periods, S, n_lle, sequential=alone, tables=isinstance(points, Varied))
     return _execute(points, build, kind="sweep", arguments=arguments, inputs={name: values},
                     outputs=_outputs(periods, n_series * Q, n_lle, transient == _engine.AUTO), kwargs=kwargs,
                     order=order, store=store,
@@ -416,10 +437,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
     v2 = _values(name2, values2)
     if name1 == name2:
         raise ValueError(f"name2={name2!r} must differ from name1")
-    transient = _engine.transient_arg(transient)
-    periods = integer("periods", periods, 1, 10**6)
-    S = integer("steps_per_period", steps_per_period, 8, 65536)
-    x0, v0 = _engine.check_state(x0, v0)
+    transient, periods, S, x0, v0 = _solver_args(transient, periods, steps_per_period, x0, v0)
     a, c = np.meshgrid(v1, v2, indexing="ij")
     points = _points(params, **{name1: a.ravel(), name2: c.ravel()})
     check_memory(len(points), memory_per_point(periods), store, "sweep_grid")
@@ -439,7 +457,7 @@ def sweep_grid(params: Params, name1: str, values1, name2: str, values2, transie
                         "poincare")
 
     alone = isinstance(points, Varied)
-    cost = _cost_per_point(transient, periods, S, 0, False, alone)
+    cost = cost_per_point(transient, periods, S, tables=alone)
     return _execute(points, build, kind="sweep_grid", arguments=arguments, inputs={name1: v1, name2: v2},
                     outputs=_outputs(periods, 0, 0, transient == _engine.AUTO), kwargs=kwargs, order="parallel",
                     store=store,
