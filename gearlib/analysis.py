@@ -66,7 +66,7 @@ import numpy as np
 
 __all__ = [
     "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
-    "IMPACT_STATES", "MOTION_KINDS",
+    "IMPACT_STATES", "MOTION_KINDS", "motion_label", "impact_names",
     "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
     "zero_one_test", "Motion", "classify", "sweep_labels", "sweep_summary", "IMPACT_TEXT", "decide", "decision", "Decision", "unresolved",
     "n_distinct", "contraction", "Contraction", "chaos_bound", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z",
@@ -327,7 +327,7 @@ def impact_state(x_min, x_max=None, b=None):
     codes = impact_codes(lo, hi, bb)
     if codes.ndim == 0:
         return IMPACT_STATES[int(codes)]
-    return np.asarray(IMPACT_STATES, dtype=object)[codes]
+    return impact_names(codes)
 
 
 def impact_codes(x_min, x_max, b):
@@ -339,6 +339,13 @@ def impact_codes(x_min, x_max, b):
     none = (lo > bb) | (hi < -bb)
     double = (lo < -bb) & (hi > bb)
     return np.where(ok, np.where(none, 0, np.where(double, 2, 1)), -1)
+
+
+def impact_names(codes, missing="n/a") -> np.ndarray:
+    """impact_names(codes, missing="n/a") -> object array: the name in ``IMPACT_STATES`` of every
+    ``impact_codes`` code, ``missing`` where the code is negative (a diverged point)."""
+    codes = np.asarray(codes)
+    return np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], missing)
 
 
 def n_distinct(points, rtol=1e-4) -> int:
@@ -468,6 +475,17 @@ def zero_one_test(poincare_X, n_c=100, seed=ZERO_ONE_SEED, ncut=None):
     return float(np.median(Kc))
 
 
+def motion_label(kind, period=None) -> str:
+    """motion_label(kind, period=None) -> the label of a motion: "P<period>" for kind "periodic", "chaos" for
+    "chaotic", else the kind itself ("quasi-periodic", "diverged"): the one table of labels (``Motion.label``,
+    ``Decision.label``, maps, basins, bifurcation paths, orbits, figures)."""
+    if kind == "periodic":
+        return f"P{int(period)}"
+    if kind == "chaotic":
+        return "chaos"
+    return kind
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Classification: the one labelling rule (``decision``; ``decide``, ``classify`` and ``sweep_labels`` call it)
 # ---------------------------------------------------------------------------------------------------------
@@ -502,11 +520,7 @@ class Motion:
 
     @property
     def label(self) -> str:
-        if self.kind == "periodic":
-            return f"P{int(self.period)}"
-        if self.kind == "chaotic":
-            return "chaos"
-        return self.kind
+        return motion_label(self.kind, self.period)
 
     @property
     def converging(self) -> bool:
@@ -602,7 +616,7 @@ class Decision(NamedTuple):
 
     @property
     def label(self) -> str:
-        return Motion(self.kind, self.period).label if self.kind != "diverged" else "diverged"
+        return motion_label(self.kind, self.period)
 
 
 def _falling(pts, lags):

@@ -26,7 +26,7 @@ import xarray as xr
 
 from . import engine as _engine
 from . import executor as _executor
-from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period
+from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period, motion_label
 from .kernels import DIVERGENCE_LIMIT
 from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, Points
 from .model import Params
@@ -175,7 +175,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
     PV = np.full((k + 1, width), np.nan)
     for j, (c, p) in enumerate(zip(reps, pers)):
         kind, per, _ = decide(poincare[c], lle[j], k01=False)
-        lab = f"P{per}" if kind == "periodic" else ("chaos" if kind == "chaotic" else kind)
+        lab = motion_label(kind, per)
         counts[lab] = counts.get(lab, 0) + 1
         labels.append(lab)
         names.append(lab if counts[lab] == 1 else f"{lab} #{counts[lab]}")

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import engine as _engine
-from .analysis import MAX_PERIOD, decide
+from .analysis import MAX_PERIOD, decide, motion_label
 from .continuation import CONTINUABLE, EVENT_KINDS, Branch, continue_branch, correct, tangents, test_functions
 from .engine import STEPS_PER_PERIOD, Points
 from .model import FLOAT_FIELDS, Params
@@ -208,16 +208,14 @@ def _attractor(base, name, value, z0, S, rounds=AFTER_ROUNDS):
             lle = _engine.lyapunov_many(pt, [z[0]], [z[1]], steps_per_period=S)[0]
         pts = np.column_stack([r["poincare_X"][0], r["poincare_V"][0]])
         kind, period, _ = decide(pts, lle, k01=False)
+        label = motion_label(kind, period)
         if kind == "chaotic":
-            return 0, "chaos", None
+            return 0, label, None
         if kind == "periodic":
-            label = f"P{period}"
             guess = close_return_guess(pt, period, z[0], z[1], transient=0, steps_per_period=S)
             o = find_orbits(pt, period, guess[:, 0], guess[:, 1], steps_per_period=S)[0]
             if o.converged and o.stable:
                 return period, label, o
-        else:
-            label = kind
     return 0, label, None
 
 
@@ -273,12 +271,12 @@ def follow(params: Params, name: str, start: float, stop: float, *, x0: float = 
         elif b.kind == "period-doubling":
             if 2 * b.period > max_period:
                 bifs.append(replace(b, period_before=period, period_after=2 * b.period,
-                                    motion_after=f"P{2 * b.period}"))
+                                    motion_after=motion_label("periodic", 2 * b.period)))
                 message = f"stopped at the doubling into period {2 * b.period} > max_period={max_period}"
                 break
             new = _doubled(params, name, after, b, S)
         if new is not None:
-            p_after, lab = new.period, f"P{new.period}"
+            p_after, lab = new.period, new.label
         else:
             p_after, lab, new = _attractor(params, name, after, b.state, S)
         bifs.append(replace(b, period_before=period, period_after=p_after, motion_after=lab))

@@ -24,7 +24,7 @@ import xarray as xr
 
 from . import engine as _engine
 from . import executor as _executor
-from .analysis import IMPACT_STATES, MAX_PERIOD, MOTION_KINDS, PERIOD_RTOL, decide, impact_codes
+from .analysis import MAX_PERIOD, MOTION_KINDS, PERIOD_RTOL, decide, impact_codes, impact_names, motion_label
 from .engine import LLE_PERIODS, LLE_TRANSIENT, PERIODS, POINT_FIELDS, STEPS_PER_PERIOD, TRANSIENT, Points
 from .model import FLOAT_FIELDS, Params, paper_params
 from .sweeps import cost_per_point, params_attrs
@@ -189,10 +189,8 @@ def _dataset(params, pts, run, xn, xv, yn, yv, settings):
     ext, status, kind_i, period = d["extremes"], d["status"], d["kind"], d["period"]
     names = np.asarray(MOTION_KINDS + ("not computed",), dtype=object)
     kind = names[np.where(kind_i >= 0, kind_i, len(MOTION_KINDS))]
-    motion = np.where(kind == "periodic", np.char.add("P", period.astype(str)).astype(object),
-                      np.where(kind == "chaotic", "chaos", kind))
-    codes = impact_codes(ext[:, 0], ext[:, 1], pts.field("b"))
-    impact = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "n/a")
+    motion = np.array([motion_label(k, p) for k, p in zip(kind, period)], dtype=object)
+    impact = impact_names(impact_codes(ext[:, 0], ext[:, 1], pts.field("b")))
     dims = (xn, yn)
     shape = (xv.size, yv.size)
     ds = xr.Dataset({"motion": (dims, motion.reshape(shape).astype(str)),

@@ -26,7 +26,7 @@ import numba
 import numpy as np
 
 from . import engine as _engine
-from .analysis import IMPACT_STATES, detect_period, impact_codes
+from .analysis import IMPACT_STATES, detect_period, impact_codes, motion_label
 from .engine import STEPS_PER_PERIOD, TRANSIENT, Points
 from .model import Params
 from .validate import integer, number
@@ -94,7 +94,7 @@ class Orbit:
 
     @property
     def label(self) -> str:
-        return f"P{self.period}"
+        return motion_label("periodic", self.period)
 
 
 @contextmanager

@@ -243,9 +243,9 @@ def _canonical_impact(value) -> str:
     if isinstance(value, bytes):
         value = value.decode()
     if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
-        return IMPACT_STATES[int(value)] if 0 <= int(value) < 3 else "unknown"
+        return IMPACT_STATES[int(value)] if 0 <= int(value) < len(IMPACT_STATES) else "unknown"
     if isinstance(value, (float, np.floating)):
-        if np.isfinite(value) and float(value).is_integer() and 0 <= value < 3:
+        if np.isfinite(value) and float(value).is_integer() and 0 <= value < len(IMPACT_STATES):
             return IMPACT_STATES[int(value)]
         return "unknown"
     s = str(value).strip().lower().replace("_", "-").replace(" ", "-")
@@ -452,7 +452,7 @@ def bifurcation(ds, param=None, color_by=None, ax=None, markersize=0.3, impact=N
                                for v in np.asarray(data["impact"].values, dtype=object).ravel()])
         elif data is not None and "x_min" in data and "x_max" in data:
             codes = _analysis.impact_codes(data["x_min"].values, data["x_max"].values, _backlash_of(data, param, b))
-            states = np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], "unknown")
+            states = _analysis.impact_names(codes, "unknown")
         else:
             raise ValueError("color_by='impact' needs an 'impact' or 'x_min'/'x_max' variable "
                              "(or impact=...)")

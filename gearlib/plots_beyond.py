@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.lines import Line2D
 
 from . import plots
+from .analysis import LLE_CHAOS_THRESHOLD, motion_label
 from .plots import PARAM_SYMBOLS
 
 __all__ = ["branches_over", "multipliers", "hysteresis", "basin_plot", "motion_classes", "motion_map_plot",
@@ -68,7 +69,7 @@ def branches_over(sweep_ds, branches, bifurcations=(), param=None, ax=None, figs
             seen.setdefault(br.period, c)
         for b in bifurcations:
             ax.plot([b.value], [b.state[0]], "o", mfc="none", mec="k", ms=5, mew=0.8)
-        handles = [Line2D([], [], color=c, label=f"P{n}") for n, c in sorted(seen.items())]
+        handles = [Line2D([], [], color=c, label=motion_label("periodic", n)) for n, c in sorted(seen.items())]
         handles += [Line2D([], [], color="k", ls="--", label="unstable"),
                     Line2D([], [], ls="none", marker="o", mfc="none", mec="k", label="bifurcation")]
         ax.legend(handles=handles, loc="best", ncol=2, fontsize=7)
@@ -94,7 +95,7 @@ def multipliers(branches, ax=None, figsize=(6.4, 3.0), title=None):
             lo = np.where(pair, m[:, 0].real, m.real.min(axis=1))
             hi = np.where(pair, m[:, 0].real, m.real.max(axis=1))
             c = _period_color(br.period)
-            ax.plot(br.values, lo, color=c, lw=0.9, label=f"P{br.period}")
+            ax.plot(br.values, lo, color=c, lw=0.9, label=motion_label("periodic", br.period))
             ax.plot(br.values, hi, color=c, lw=0.9)
         for v in (1, -1):
             ax.axhline(v, color="#7f7f7f", lw=0.6, ls=":")
@@ -188,8 +189,6 @@ def motion_map_plot(ds, ax=None, figsize=(6.4, 4.0), title=None):
 def lle_map_plot(ds, ax=None, figsize=(6.4, 4.0), title=None, vmax=0.1):
     """lle_map_plot(ds, ax=None, figsize=(6.4, 4.0), title=None, vmax=0.1) -> Figure: the largest Lyapunov
     exponent of a map (diverging colours around 0, clipped at +-vmax; the chaos threshold 0.01 contoured)."""
-    from .analysis import LLE_CHAOS_THRESHOLD
-
     xd, yd = ds["lle"].dims
     with plots.style():
         fig = plots.new_figure(figsize=figsize) if ax is None else ax.figure
