@@ -59,10 +59,15 @@ def _orbit_set(pts, p):
     return s[np.lexsort((s[:, 1], s[:, 0]))]
 
 
-def _mean_nn(a, b, self_=False):
-    d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
-    if self_:
-        d[np.arange(len(a)), np.arange(len(a))] = np.inf
+def _distances(a, b):
+    """(len(a), len(b)) Euclidean distances between the points of two clouds."""
+    return np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
+
+
+def _spacing(a):
+    """Mean nearest-neighbour spacing of a cloud (each point's nearest other point)."""
+    d = _distances(a, a)
+    d[np.arange(len(a)), np.arange(len(a))] = np.inf
     return float(d.min(axis=1).mean())
 
 
@@ -76,32 +81,34 @@ def group_attractors(poincare, status):
     ok = (np.asarray(status) == 0) & np.all(np.isfinite(poincare.reshape(P, -1)), axis=1)
     scale = max(float(np.nanmax(np.ptp(poincare[ok], axis=1))) if ok.any() else 1.0, 1e-12)
     index = np.full(P, -1)
-    reps, periods, keys = [], [], {}
+    reps, periods, keys, sets, spacing = [], [], {}, {}, {}   # sets, spacing: of each representative
     for i in np.flatnonzero(ok):
         pts = poincare[i]
         p = _cell_period(pts)
         if p is not None:
             s = _orbit_set(pts, p)
             for k in keys.get(p, []):
-                if np.abs(_orbit_set(poincare[reps[k]], p) - s).max() <= SET_RTOL * scale:
+                if np.abs(sets[k] - s).max() <= SET_RTOL * scale:
                     index[i] = k
                     break
             else:
                 keys.setdefault(p, []).append(len(reps))
+                sets[len(reps)] = s
                 index[i] = len(reps)
                 reps.append(i)
                 periods.append(p)
             continue
-        own = _mean_nn(pts, pts, True)
+        own = _spacing(pts)
         for k, r in enumerate(reps):
             if periods[k]:
                 continue
-            q = poincare[r]
-            gap = max(_mean_nn(pts, q), _mean_nn(q, pts))
-            if gap <= NN_FACTOR * max(own, _mean_nn(q, q, True)):
+            d = _distances(pts, poincare[r])     # once: its rows and columns are the two directions
+            gap = max(float(d.min(axis=1).mean()), float(d.min(axis=0).mean()))
+            if gap <= NN_FACTOR * max(own, spacing[k]):
                 index[i] = k
                 break
         else:
+            spacing[len(reps)] = own
             index[i] = len(reps)
             reps.append(i)
             periods.append(0)
