@@ -31,6 +31,7 @@ import numpy as np
 
 from . import friction as _friction
 from . import stiffness as _stiffness
+from .model import phase_of, rhs
 
 __all__ = ["damping_weights", "pair_forces", "friction_power", "energy_balance"]
 
@@ -40,22 +41,25 @@ def damping_weights(params) -> float:
     return {"mean": 1.0 / params.gear.n_pairs, "paper": 1.0, "constant": 0.0}[params.damping]
 
 
-def _pairs(params, u):
-    g = params.gear
-    k = _stiffness.pair_stiffness(g, params.stiffness, u)
-    eta = _friction.eta(g, params.mu, u, params.friction)
-    lam = _friction.direction(g, u, params.friction)
-    return k, eta, lam
+def _pair_stiffness(params, u):
+    return _stiffness.pair_stiffness(params.gear, params.stiffness, u)
+
+
+def _backlash(params, X):
+    """f(X) of eq. (16) (``model.backlash``) as X - clip(X, -b, b), which keeps a NaN a NaN."""
+    return np.asarray(X, dtype=float) - np.clip(X, -params.b, params.b)
+
+
+def _forces(params, k, fX, V):
+    """F_i = (k_i / k_m) f(X) + 2 zeta d_i X' (module docstring) from the pair stiffnesses ``k`` (N, n), f(X)
+    and X' at the same samples."""
+    return k * fX + 2.0 * params.zeta * damping_weights(params) * (k > 0) * np.asarray(V, dtype=float)
 
 
 def pair_forces(params, tau, X, V):
     """pair_forces(params, tau, X, V) -> (N, n) meshing force F_i of every pair in units of k_m b_n (module
     docstring), at the samples tau (dimensionless time), X, X'."""
-    u = np.asarray(tau, dtype=float) * params.Omega / (2 * np.pi)
-    k, _, _ = _pairs(params, u)
-    fX = np.asarray(X, dtype=float) - np.clip(X, -params.b, params.b)
-    contact = k > 0
-    return k * fX + 2.0 * params.zeta * damping_weights(params) * contact * np.asarray(V, dtype=float)
+    return _forces(params, _pair_stiffness(params, phase_of(tau, params.Omega)), _backlash(params, X), V)
 
 
 def _nodes(params, tau, X, V):
@@ -63,7 +67,6 @@ def _nodes(params, tau, X, V):
     just before the jump and one just after (a breakpoint on a sample, e.g. u = 0, adds only the node
     before: the sample itself takes the value after the jump). Returns (tau, X, V, u) with u the phase
     used for the coefficients (offset by 1e-12 mesh periods to the side of the jump)."""
-    from .model import rhs
     T = 2 * np.pi / params.Omega
     bp = np.asarray(params.gear.mesh_breakpoints, dtype=float)
     n0, n1 = int(np.floor(tau[0] / T)), int(np.ceil(tau[-1] / T))
@@ -79,13 +82,13 @@ def _nodes(params, tau, X, V):
     xb = h00 * X[k] + h * h10 * V[k] + h01 * X[k + 1] + h * h11 * V[k + 1]
     vb = h00 * V[k] + h * h10 * A[k] + h01 * V[k + 1] + h * h11 * A[k + 1]
     tb = np.where(on, tau[j], tb)
-    ub = tb * params.Omega / (2 * np.pi)
+    ub = phase_of(tb, params.Omega)
     mid = ~on
     all_t = np.concatenate([tau, tb, tb[mid]])
     # order at equal times: the node before the jump, then the sample or the node after it
     rank = np.concatenate([np.ones(tau.size), np.zeros(tb.size), np.ones(mid.sum())])
     order = np.lexsort((rank, all_t))
-    u = np.concatenate([tau * params.Omega / (2 * np.pi), ub - 1e-12, ub[mid] + 1e-12])
+    u = np.concatenate([phase_of(tau, params.Omega), ub - 1e-12, ub[mid] + 1e-12])
     return (all_t[order], np.concatenate([X, xb, xb[mid]])[order], np.concatenate([V, vb, vb[mid]])[order],
             u[order])
 
@@ -109,13 +112,13 @@ def friction_power(response) -> dict:
     p = response.params
     sl = _whole_periods(response)
     tau, X, V = response.tau[sl], response.X[sl], response.V[sl]
-    u = tau * p.Omega / (2 * np.pi)
+    u = phase_of(tau, p.Omega)
     phys = p.physical()
     scale = phys["k_m_N_per_m"] * p.b_n                      # force unit k_m b_n [N]
     w1 = p.Omega * phys["omega_n_rad_s"] / p.gear.z1         # pinion speed [rad/s]
-    _, _, lam = _pairs(p, u)
-    F = pair_forces(p, tau, X, V) * scale
     g = p.gear
+    lam = _friction.direction(g, u, p.friction)
+    F = _forces(p, _pair_stiffness(p, u), _backlash(p, X), V) * scale
     P = np.zeros(tau.size)
     for i in range(g.n_pairs):
         s = np.minimum(g.local_coordinate(u, i), g.contact_ratio)
@@ -136,11 +139,12 @@ def energy_balance(response) -> dict:
     p = response.params
     sl = _whole_periods(response)
     tau, X, V, u = _nodes(p, response.tau[sl], response.X[sl], response.V[sl])
-    k, eta, _ = _pairs(p, u)
-    fX = X - np.clip(X, -p.b, p.b)
+    k = _pair_stiffness(p, u)
+    eta = _friction.eta(p.gear, p.mu, u, p.friction)
+    fX = _backlash(p, X)
     d = damping_weights(p)
     D0 = 1.0 if p.damping == "constant" else d * p.gear.n_pairs
-    Fpair = k * fX + 2.0 * p.zeta * d * (k > 0) * V
+    Fpair = _forces(p, k, fX, V)
     integrand = {
         "forcing": (p.Fm + p.Fa * p.Omega**2 * np.cos(p.Omega * tau + p.phi)) * V,
         "damping": -2.0 * p.zeta * D0 * V * V,

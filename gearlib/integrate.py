@@ -16,7 +16,7 @@ from scipy.integrate import solve_ivp
 from . import engine as _engine
 from .engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
 from .kernels import DIVERGENCE_LIMIT
-from .model import Params, coefficients, dynamic_load
+from .model import Params, coefficients, dynamic_load, phase_of
 from .validate import choice, integer, number
 
 __all__ = ["simulate", "Response", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL", "SAMPLES_PER_PERIOD"]
@@ -80,7 +80,7 @@ class Response:
     @property
     def u(self) -> np.ndarray:
         """Mesh phase of each sample (mesh periods)."""
-        return self.tau * self.params.Omega / (2 * np.pi)
+        return phase_of(self.tau, self.params.Omega)
 
     def __repr__(self):
         return (f"Response(method={self.method!r}, status={self.status}, n={self.tau.size}, "
