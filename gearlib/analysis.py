@@ -777,6 +777,8 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
     ``ds`` has variables ``poincare_X``, ``poincare_V`` (dims (param, sample)), ``x_min``, ``x_max``,
     ``status`` (dim param), and the half backlash as a variable/coordinate ``b`` (when b is swept) or
     ``ds.attrs['b']``. ``param`` names the parameter dimension (default: the first dim of ``poincare_X``).
+    A row's impact state is the Dataset's ``impact`` (a sweep's, from the same rule) where that names one of
+    ``IMPACT_STATES``, else ``impact_state`` of its extremes.
     Variables ``lle`` and ``lle_error`` (dim param), if present, are used as in ``classify``; without an
     ``lle`` the period (or the orbit a still-contracting record converges to) decides and the 0-1 test
     (K01 > K01_CHAOS_THRESHOLD) splits the other rows into chaos/quasi-periodic. The rule is ``decision``.
@@ -807,6 +809,8 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
         raise KeyError("sweep_labels: the dataset has neither a variable 'b' nor attrs['b']")
     lle = per_param("lle") if "lle" in ds.variables else np.full(n, math.nan)
     lle_err = per_param("lle_error") if "lle_error" in ds.variables else np.full(n, math.nan)
+    # the impact states a sweep's Dataset carries (``impact_codes`` at these extremes and b), where it has them
+    carried = per_param("impact") if "impact" in ds.variables else None
 
     period = np.zeros(n, dtype=int)
     label = np.empty(n, dtype=object)
@@ -822,8 +826,11 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
         d = decision(pts, lle[i], lle_threshold, period_rtol, max_period, lle_error=lle_err[i])
         kind[i], label[i], K01[i], rate[i] = d.kind, d.label, d.K01, d.rate
         period[i] = d.period if d.kind == "periodic" else 0
-        impact[i] = (impact_state(x_min[i], x_max[i], b[i])
-                     if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
+        if carried is not None and carried[i] in IMPACT_STATES:
+            impact[i] = str(carried[i])
+        else:
+            impact[i] = (impact_state(x_min[i], x_max[i], b[i])
+                         if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
     coords = {dim: ds[dim].values} if dim in ds.coords else {}
     return xr.Dataset(
         {"period": (dim, period), "label": (dim, label.astype(str)), "kind": (dim, kind.astype(str)),
