@@ -118,11 +118,13 @@ def _collapsed(points) -> bool:
     return float(np.abs(points - np.roll(points, n // 2, axis=0)).max()) < COLLAPSE_RTOL * spread
 
 
-def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: int = 40) -> Bifurcation:
-    """locate(branch, i, kind, *, tol=1e-8, max_rounds=40) -> Bifurcation
+def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: int = 40,
+           steps_per_period: int = STEPS_PER_PERIOD) -> Bifurcation:
+    """locate(branch, i, kind, *, tol=1e-8, max_rounds=40, steps_per_period=256) -> Bifurcation
 
     Refine the sign change of the ``kind`` test function between solutions i and i + 1 of ``branch``
-    (``Branch.events``) by multisection along the branch to a parameter bracket below ``tol``."""
+    (``Branch.events``) by multisection along the branch to a parameter bracket below ``tol``; the trial
+    orbits with ``steps_per_period`` steps per mesh period (those of the branch's continuation)."""
     choice("kind", kind, EVENT_KINDS + ("turn",), "bifurcation kind")
     sc, n = branch.scale, branch.period
     y = np.column_stack([branch.states, branch.values / sc])
@@ -143,7 +145,8 @@ def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: 
         Y0 = lo + frac[:, None] * (hi - lo)
         s = s_lo + frac * (s_hi - s_lo)
         c = t @ y[i] + s
-        Y, M, D, ok = correct(branch.base, branch.name, sc, n, Y0, np.tile(t, (SECTIONS, 1)), c)
+        Y, M, D, ok = correct(branch.base, branch.name, sc, n, Y0, np.tile(t, (SECTIONS, 1)), c,
+                              steps_per_period=steps_per_period)
         if not ok.any():
             break
         f = np.where(ok, tf(np.where(ok[:, None, None], M, 0.0), np.where(ok[:, None], D, 0.0)), np.nan)
@@ -160,7 +163,8 @@ def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: 
     reverse = False
     if kind in ("fold", "turn"):
         kind = "fold"
-        pts, _, st = orbit_points(Points.of(branch.base, **{branch.name: [state[2] * sc]}), n, state[None, :2])
+        pts, _, st = orbit_points(Points.of(branch.base, **{branch.name: [state[2] * sc]}), n, state[None, :2],
+                                  steps_per_period=steps_per_period)
         if n % 2 == 0 and st[0] == 0 and _collapsed(pts[0]):
             kind, reverse = "period-doubling", True
     return Bifurcation(kind, branch.name, float(value), tuple(sorted((lo[2] * sc, hi[2] * sc))), n,
@@ -258,7 +262,7 @@ def follow(params: Params, name: str, start: float, stop: float, *, x0: float = 
         if not ev:
             message = br.message
             break
-        b = locate(br, *ev[0], tol=tol)
+        b = locate(br, *ev[0], tol=tol, steps_per_period=S)
         delta = 1e-4 * abs(stop - start)          # past a doubling: no farther than 1 % of the last interval
         if b.kind == "period-doubling":
             delta = min(delta, 1e-2 * abs(b.value - prev))

@@ -7,8 +7,9 @@ import pytest
 import gearlib as gl
 from gearlib.analysis import detect_period
 from gearlib.bifurcations import FEIGENBAUM_DELTA, feigenbaum, follow
-from gearlib import continuation
+from gearlib import continuation, engine
 from gearlib.continuation import continue_branch
+from gearlib.engine import Points
 from gearlib.orbits import find_orbit
 
 BASE = gl.paper_params("light", Omega=1.0)      # Sec. 3.3: mu = 0.07, Omega = 1, b = 1, light load
@@ -65,6 +66,21 @@ def test_events_are_ordered_along_the_sweep(zeta_path):
     v = [b.value for b in zeta_path.bifurcations]
     assert v == sorted(v, reverse=True)
     assert zeta_path.bifurcations[0].value == pytest.approx(0.17016, abs=1e-4)
+
+
+def test_follow_locates_on_the_orbits_of_its_own_steps_per_period():
+    """follow(steps_per_period=S) locates its bifurcations with S steps per period: the located orbit is a fixed
+    point of the S-step map (locate ran 256 steps whatever S: at S = 32 the orbit missed it by 7e-6)."""
+    S = 32
+    b = follow(BASE, "zeta", 0.2, 0.165, n=20, max_events=1, steps_per_period=S).bifurcations[0]
+    assert b.kind == "period-doubling"
+    miss = []
+    for end in b.bracket:                                     # the state belongs to one end of the bracket
+        F, M, st = engine.monodromy(Points.of(BASE, zeta=[end]), [b.state[0]], [b.state[1]], periods=b.period,
+                                    steps_per_period=S)
+        miss.append((float(np.abs(F[0] - b.state).max()), float(np.abs(M[0] - b.monodromy).max())))
+    fixed, mono = min(miss)
+    assert fixed < 1e-9 and mono < 1e-6, miss                 # measured 1e-12 and 0.0: the same map
 
 
 def test_test_functions_vanish_at_the_crossings():
