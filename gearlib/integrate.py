@@ -1,5 +1,6 @@
 """Integration of one parameter point: ``simulate`` (reference scipy ``solve_ivp`` or the fast compiled RK4
-kernel through ``gearlib.engine``) and its ``Response``.
+kernel through ``gearlib.engine``) and its ``Response``; ``simulate_state``: the point simulated and
+classified, as ``python -m gearlib state`` and the scorecard's ``reproduce`` run it.
 
 Solver settings are named module constants; results carry a status and a message like scipy's
 ``OdeResult`` instead of raising.
@@ -14,12 +15,13 @@ from numpy.polynomial import chebyshev as _cheb
 from scipy.integrate import solve_ivp
 
 from . import engine as _engine
+from .analysis import classify
 from .engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
 from .kernels import DIVERGENCE_LIMIT
 from .model import Params, coefficients, dynamic_load, phase_of
 from .validate import choice, integer, number
 
-__all__ = ["simulate", "Response", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL", "SAMPLES_PER_PERIOD"]
+__all__ = ["simulate", "simulate_state", "Response", "METHODS", "REF_METHOD", "REF_RTOL", "REF_ATOL", "SAMPLES_PER_PERIOD"]
 
 METHODS = ("reference", "fast")
 #: Reference integrator: scipy solve_ivp method and tolerances.
@@ -260,3 +262,21 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
                     x_max=float(xmax), Fk_min=float(fkmin), Fk_max=float(fkmax), status=int(status),
                     message=STATUS_MESSAGES[int(status)], params=params, method=method, transient=transient,
                     periods=periods, samples_per_period=Q, final_state=(float(fin[0]), float(fin[1])), info=info)
+
+
+def simulate_state(params: Params, transient=TRANSIENT, periods: int = PERIODS, method: str = "fast",
+                   x0: float = 0.0, v0: float = 0.0, *, steps_per_period: int = STEPS_PER_PERIOD) -> tuple:
+    """simulate_state(params, transient=500, periods=200, method="fast", x0=0.0, v0=0.0, *,
+    steps_per_period=256) -> (Response, analysis.Motion)
+
+    One point as ``python -m gearlib state`` runs it (``cli.state.state_report``; the scorecard's
+    ``diagnosis.reproduce``): ``simulate`` with ``method``, then ``analysis.classify`` of the response.
+    ``transient="auto"``: the periods the fast kernel's adaptive transient needs at this point
+    (``engine.auto_transient``: until its Poincare sequence has converged, at most 500), then ``method`` with
+    that transient (``Response.transient``; for the fast method the same bits as ``sweep(...,
+    transient="auto")``)."""
+    transient = _engine.transient_arg(transient)
+    if transient == _engine.AUTO:
+        transient = int(_engine.auto_transient([params], [x0], [v0], steps_per_period=steps_per_period)[0])
+    r = simulate(params, transient, periods, method=method, x0=x0, v0=v0, steps_per_period=steps_per_period)
+    return r, classify(r)

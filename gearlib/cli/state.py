@@ -8,9 +8,8 @@ import json
 
 import numpy as np
 
-from ..analysis import classify
-from ..engine import AUTO, PERIODS, STEPS_PER_PERIOD, TRANSIENT, auto_transient, transient_arg
-from ..integrate import METHODS, simulate
+from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
+from ..integrate import METHODS, simulate_state
 from .options import add_param_options, add_solver_options, params_from_args
 
 ORDER = 20
@@ -23,18 +22,15 @@ def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0
 
     The classified state of one parameter point: motion label ("P5", "chaos", "quasi-periodic",
     "diverged"), period, impact state, largest Lyapunov exponent, the dynamic load extremes and the
-    transient run. ``transient="auto"``: the periods the fast kernel's adaptive transient needs at this point
-    (``engine.auto_transient``: until its Poincare sequence has converged, at most 500), then the chosen
-    method with that transient (for the fast method the same bits as ``sweep(..., transient="auto")``)."""
-    transient = transient_arg(transient)
-    if transient == AUTO:
-        transient = int(auto_transient([params], [x0], [v0], steps_per_period=steps_per_period)[0])
-    r = simulate(params, transient, periods, method=method, x0=x0, v0=v0, steps_per_period=steps_per_period)
-    m = classify(r)
+    transient run, from ``integrate.simulate_state``. ``transient="auto"``: the periods the fast kernel's
+    adaptive transient needs at this point (``engine.auto_transient``: until its Poincare sequence has
+    converged, at most 500), then the chosen method with that transient (for the fast method the same bits
+    as ``sweep(..., transient="auto")``)."""
+    r, m = simulate_state(params, transient, periods, method, x0, v0, steps_per_period=steps_per_period)
     f = lambda v: None if v is None or not np.isfinite(v) else float(v)  # noqa: E731
     return {"motion": m.label, "period": m.period, "impact": m.impact, "lle": f(m.lle),
             "Fk_min": f(r.Fk_min), "Fk_max": f(r.Fk_max), "x_min": f(r.x_min), "x_max": f(r.x_max),
-            "status": r.status, "message": r.message, "transient": transient}
+            "status": r.status, "message": r.message, "transient": r.transient}
 
 
 def _run(args) -> int:

@@ -20,9 +20,9 @@ alternative under which the statement holds names the cause (in the order of ``C
 Evidence (``evidence``): the point (every Params field that differs from ``paper_params(load)``, and the load),
 the initial state and the stated state reached there (the motion label; the impact state for an impact
 statement). For ``coexisting-attractor``, ``shifted-window`` and ``reading`` it is checked before it is given:
-``reproduce`` runs it exactly as ``python -m gearlib state`` does (``simulate(..., method="fast")`` with the
-engine's TRANSIENT, PERIODS, STEPS_PER_PERIOD and ``analysis.classify``), and the next candidate is tried when
-that does not reach the stated state. ``numerics`` evidence names the point; its integrator is in the text.
+``reproduce`` runs it exactly as ``python -m gearlib state`` does (``integrate.simulate_state``:
+``simulate(..., method="fast")`` with the engine's TRANSIENT, PERIODS, STEPS_PER_PERIOD and
+``analysis.classify``), and the next candidate is tried when that does not reach the stated state. ``numerics`` evidence names the point; its integrator is in the text.
 """
 from __future__ import annotations
 
@@ -79,8 +79,8 @@ def reading_setups(setup) -> dict:
 def reproduce(params, x0=0.0, v0=0.0, resolution=None):
     """reproduce(params, x0=0.0, v0=0.0, resolution=None) -> analysis.Motion, or the scorecard's State
 
-    Without ``resolution``: the point as ``python -m gearlib state`` runs it (``cli.state.state_report``: fast
-    kernel, engine TRANSIENT, PERIODS, STEPS_PER_PERIOD, ``classify``). With a ``settings.Resolution`` (or its
+    Without ``resolution``: the point as ``python -m gearlib state`` runs it (``integrate.simulate_state``, as
+    ``cli.state.state_report``: fast kernel, engine TRANSIENT, PERIODS, STEPS_PER_PERIOD, ``classify``). With a ``settings.Resolution`` (or its
     ``dataclasses.asdict`` form, as a ``numerics`` evidence carries it): the point as a scorecard batch of
     that resolution and integrator labels it (``batch.Batch``); both results have ``.label`` and ``.impact``."""
     if resolution is not None and not isinstance(resolution, Resolution):
@@ -95,11 +95,8 @@ def _reproduce(params, x0, v0, resolution):
         key = b.want(Spec(params, None, None), x0, v0)
         b.run()
         return b.get(key)
-    from ..analysis import classify
-    from ..engine import PERIODS, STEPS_PER_PERIOD, TRANSIENT
-    from ..integrate import simulate
-    r = simulate(params, TRANSIENT, PERIODS, method="fast", x0=x0, v0=v0, steps_per_period=STEPS_PER_PERIOD)
-    return classify(r)
+    from ..integrate import simulate_state
+    return simulate_state(params, x0=x0, v0=v0)[1]
 
 
 def _jsonable(v):
