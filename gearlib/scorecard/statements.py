@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis import IMPACT_STATES
 from ..validate import choice, number
 from .settings import MIN_SCAN
 
@@ -42,7 +43,8 @@ KINDS = ("motion", "impact", "jump", "model")
 LOADS = ("light", "heavy", "both")
 SECTIONS = ("3.1", "3.2", "3.3", "3.4", "4")
 PARAMS = ("Omega", "zeta", "b", "mu")
-IMPACTS = ("none", "single-sided", "double-sided", "never double-sided")
+#: The stated impact states: ``analysis.IMPACT_STATES`` and "never double-sided".
+IMPACTS = (*IMPACT_STATES, "never double-sided")
 FIG5 = ("equals K&S", "X > P", "P > Y")
 #: Section titles used by the report.
 SECTION_TITLES = {"3.1": "3.1 Model validation (Fig. 5)", "3.2": "3.2 Rotational speed Omega",
