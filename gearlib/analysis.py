@@ -66,7 +66,7 @@ import numpy as np
 
 __all__ = [
     "LLE_CHAOS_THRESHOLD", "PERIOD_RTOL", "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD",
-    "IMPACT_STATES", "MOTION_KINDS",
+    "IMPACT_STATES", "MOTION_KINDS", "motion_label", "impact_names",
     "poincare_section", "spectrum", "spectrum_3d", "impact_state", "impact_codes", "detect_period",
     "zero_one_test", "Motion", "classify", "sweep_labels", "sweep_summary", "IMPACT_TEXT", "decide", "decision", "Decision", "unresolved",
     "n_distinct", "contraction", "Contraction", "chaos_bound", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z",
@@ -327,7 +327,7 @@ def impact_state(x_min, x_max=None, b=None):
     codes = impact_codes(lo, hi, bb)
     if codes.ndim == 0:
         return IMPACT_STATES[int(codes)]
-    return np.asarray(IMPACT_STATES, dtype=object)[codes]
+    return impact_names(codes)
 
 
 def impact_codes(x_min, x_max, b):
@@ -339,6 +339,13 @@ def impact_codes(x_min, x_max, b):
     none = (lo > bb) | (hi < -bb)
     double = (lo < -bb) & (hi > bb)
     return np.where(ok, np.where(none, 0, np.where(double, 2, 1)), -1)
+
+
+def impact_names(codes, missing="n/a") -> np.ndarray:
+    """impact_names(codes, missing="n/a") -> object array: the name in ``IMPACT_STATES`` of every
+    ``impact_codes`` code, ``missing`` where the code is negative (a diverged point)."""
+    codes = np.asarray(codes)
+    return np.where(codes >= 0, np.asarray(IMPACT_STATES, dtype=object)[np.maximum(codes, 0)], missing)
 
 
 def n_distinct(points, rtol=1e-4) -> int:
@@ -468,6 +475,17 @@ def zero_one_test(poincare_X, n_c=100, seed=ZERO_ONE_SEED, ncut=None):
     return float(np.median(Kc))
 
 
+def motion_label(kind, period=None) -> str:
+    """motion_label(kind, period=None) -> the label of a motion: "P<period>" for kind "periodic", "chaos" for
+    "chaotic", else the kind itself ("quasi-periodic", "diverged"): the one table of labels (``Motion.label``,
+    ``Decision.label``, maps, basins, bifurcation paths, orbits, figures)."""
+    if kind == "periodic":
+        return f"P{int(period)}"
+    if kind == "chaotic":
+        return "chaos"
+    return kind
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Classification: the one labelling rule (``decision``; ``decide``, ``classify`` and ``sweep_labels`` call it)
 # ---------------------------------------------------------------------------------------------------------
@@ -502,11 +520,7 @@ class Motion:
 
     @property
     def label(self) -> str:
-        if self.kind == "periodic":
-            return f"P{int(self.period)}"
-        if self.kind == "chaotic":
-            return "chaos"
-        return self.kind
+        return motion_label(self.kind, self.period)
 
     @property
     def converging(self) -> bool:
@@ -602,7 +616,7 @@ class Decision(NamedTuple):
 
     @property
     def label(self) -> str:
-        return Motion(self.kind, self.period).label if self.kind != "diverged" else "diverged"
+        return motion_label(self.kind, self.period)
 
 
 def _falling(pts, lags):
@@ -763,6 +777,8 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
     ``ds`` has variables ``poincare_X``, ``poincare_V`` (dims (param, sample)), ``x_min``, ``x_max``,
     ``status`` (dim param), and the half backlash as a variable/coordinate ``b`` (when b is swept) or
     ``ds.attrs['b']``. ``param`` names the parameter dimension (default: the first dim of ``poincare_X``).
+    A row's impact state is the Dataset's ``impact`` (a sweep's, from the same rule) where that names one of
+    ``IMPACT_STATES``, else ``impact_state`` of its extremes.
     Variables ``lle`` and ``lle_error`` (dim param), if present, are used as in ``classify``; without an
     ``lle`` the period (or the orbit a still-contracting record converges to) decides and the 0-1 test
     (K01 > K01_CHAOS_THRESHOLD) splits the other rows into chaos/quasi-periodic. The rule is ``decision``.
@@ -793,6 +809,8 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
         raise KeyError("sweep_labels: the dataset has neither a variable 'b' nor attrs['b']")
     lle = per_param("lle") if "lle" in ds.variables else np.full(n, math.nan)
     lle_err = per_param("lle_error") if "lle_error" in ds.variables else np.full(n, math.nan)
+    # the impact states a sweep's Dataset carries (``impact_codes`` at these extremes and b), where it has them
+    carried = per_param("impact") if "impact" in ds.variables else None
 
     period = np.zeros(n, dtype=int)
     label = np.empty(n, dtype=object)
@@ -808,8 +826,11 @@ def sweep_labels(ds, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
         d = decision(pts, lle[i], lle_threshold, period_rtol, max_period, lle_error=lle_err[i])
         kind[i], label[i], K01[i], rate[i] = d.kind, d.label, d.K01, d.rate
         period[i] = d.period if d.kind == "periodic" else 0
-        impact[i] = (impact_state(x_min[i], x_max[i], b[i])
-                     if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
+        if carried is not None and carried[i] in IMPACT_STATES:
+            impact[i] = str(carried[i])
+        else:
+            impact[i] = (impact_state(x_min[i], x_max[i], b[i])
+                         if np.isfinite([x_min[i], x_max[i], b[i]]).all() else "n/a")
     coords = {dim: ds[dim].values} if dim in ds.coords else {}
     return xr.Dataset(
         {"period": (dim, period), "label": (dim, label.astype(str)), "kind": (dim, kind.astype(str)),

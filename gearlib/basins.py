@@ -26,10 +26,11 @@ import xarray as xr
 
 from . import engine as _engine
 from . import executor as _executor
-from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period
-from .kernels import DIVERGENCE_LIMIT, numba_threads
+from .analysis import PERIOD_RTOL, PERIOD_RTOL_LOOSE, decide, detect_period, motion_label
+from .kernels import DIVERGENCE_LIMIT
 from .engine import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD, Points
 from .model import Params
+from .sweeps import cost_per_point, params_attrs
 from .validate import integer, number
 
 __all__ = ["basins", "group_attractors", "SET_RTOL", "NN_FACTOR"]
@@ -58,10 +59,15 @@ def _orbit_set(pts, p):
     return s[np.lexsort((s[:, 1], s[:, 0]))]
 
 
-def _mean_nn(a, b, self_=False):
-    d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
-    if self_:
-        d[np.arange(len(a)), np.arange(len(a))] = np.inf
+def _distances(a, b):
+    """(len(a), len(b)) Euclidean distances between the points of two clouds."""
+    return np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
+
+
+def _spacing(a):
+    """Mean nearest-neighbour spacing of a cloud (each point's nearest other point)."""
+    d = _distances(a, a)
+    d[np.arange(len(a)), np.arange(len(a))] = np.inf
     return float(d.min(axis=1).mean())
 
 
@@ -75,32 +81,34 @@ def group_attractors(poincare, status):
     ok = (np.asarray(status) == 0) & np.all(np.isfinite(poincare.reshape(P, -1)), axis=1)
     scale = max(float(np.nanmax(np.ptp(poincare[ok], axis=1))) if ok.any() else 1.0, 1e-12)
     index = np.full(P, -1)
-    reps, periods, keys = [], [], {}
+    reps, periods, keys, sets, spacing = [], [], {}, {}, {}   # sets, spacing: of each representative
     for i in np.flatnonzero(ok):
         pts = poincare[i]
         p = _cell_period(pts)
         if p is not None:
             s = _orbit_set(pts, p)
             for k in keys.get(p, []):
-                if np.abs(_orbit_set(poincare[reps[k]], p) - s).max() <= SET_RTOL * scale:
+                if np.abs(sets[k] - s).max() <= SET_RTOL * scale:
                     index[i] = k
                     break
             else:
                 keys.setdefault(p, []).append(len(reps))
+                sets[len(reps)] = s
                 index[i] = len(reps)
                 reps.append(i)
                 periods.append(p)
             continue
-        own = _mean_nn(pts, pts, True)
+        own = _spacing(pts)
         for k, r in enumerate(reps):
             if periods[k]:
                 continue
-            q = poincare[r]
-            gap = max(_mean_nn(pts, q), _mean_nn(q, pts))
-            if gap <= NN_FACTOR * max(own, _mean_nn(q, q, True)):
+            d = _distances(pts, poincare[r])     # once: its rows and columns are the two directions
+            gap = max(float(d.min(axis=1).mean()), float(d.min(axis=0).mean()))
+            if gap <= NN_FACTOR * max(own, spacing[k]):
                 index[i] = k
                 break
         else:
+            spacing[len(reps)] = own
             index[i] = len(reps)
             reps.append(i)
             periods.append(0)
@@ -156,7 +164,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
         pts, _basin_chunk, kwargs=settings, per_point={"x0": gx.ravel(), "v0": gv.ravel()},
         outputs={"poincare_X": ((periods,), np.float64, np.nan), "poincare_V": ((periods,), np.float64, np.nan),
                  "final": ((2,), np.float64, np.nan), "status": ((), np.int64, -2)},
-        cost_s=(transient + periods) * steps_per_period * _engine.STEP_COST_S / numba_threads(), chunk=chunk,
+        cost_s=cost_per_point(transient, periods, steps_per_period), chunk=chunk,
         store=store, kind="basins", inputs={"X0": gx.ravel(), "V0": gv.ravel()},
         arguments=dict(params=params.as_dict(), X_range=[float(X0[0]), float(X0[-1])],
                        V_range=[float(V0[0]), float(V0[-1])], n=n, **settings),
@@ -174,7 +182,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
     PV = np.full((k + 1, width), np.nan)
     for j, (c, p) in enumerate(zip(reps, pers)):
         kind, per, _ = decide(poincare[c], lle[j], k01=False)
-        lab = f"P{per}" if kind == "periodic" else ("chaos" if kind == "chaotic" else kind)
+        lab = motion_label(kind, per)
         counts[lab] = counts.get(lab, 0) + 1
         labels.append(lab)
         names.append(lab if counts[lab] == 1 else f"{lab} #{counts[lab]}")
@@ -200,7 +208,7 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
          "fraction": ("k", frac), "cell": ("k", np.asarray(reps, int)),
          "points_X": (("k", "sample"), PX), "points_V": (("k", "sample"), PV)},
         coords={"X0": X0, "V0": V0, "k": np.arange(m)})
-    ds.attrs = {key: (v if isinstance(v, (int, float, str)) else str(v)) for key, v in params.as_dict().items()}
+    ds.attrs = params_attrs(params)
     ds.attrs.update(transient=transient, periods=periods, steps_per_period=steps_per_period,
                     rule="Poincare sets: periodic sets within SET_RTOL of the spread, clouds within NN_FACTOR "
                          "nearest-neighbour spacings", SET_RTOL=SET_RTOL, NN_FACTOR=NN_FACTOR)

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import engine as _engine
-from .analysis import MAX_PERIOD, decide
+from .analysis import MAX_PERIOD, decide, motion_label
 from .continuation import CONTINUABLE, EVENT_KINDS, Branch, continue_branch, correct, tangents, test_functions
 from .engine import STEPS_PER_PERIOD, Points
 from .model import FLOAT_FIELDS, Params
@@ -118,11 +118,13 @@ def _collapsed(points) -> bool:
     return float(np.abs(points - np.roll(points, n // 2, axis=0)).max()) < COLLAPSE_RTOL * spread
 
 
-def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: int = 40) -> Bifurcation:
-    """locate(branch, i, kind, *, tol=1e-8, max_rounds=40) -> Bifurcation
+def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: int = 40,
+           steps_per_period: int = STEPS_PER_PERIOD) -> Bifurcation:
+    """locate(branch, i, kind, *, tol=1e-8, max_rounds=40, steps_per_period=256) -> Bifurcation
 
     Refine the sign change of the ``kind`` test function between solutions i and i + 1 of ``branch``
-    (``Branch.events``) by multisection along the branch to a parameter bracket below ``tol``."""
+    (``Branch.events``) by multisection along the branch to a parameter bracket below ``tol``; the trial
+    orbits with ``steps_per_period`` steps per mesh period (those of the branch's continuation)."""
     choice("kind", kind, EVENT_KINDS + ("turn",), "bifurcation kind")
     sc, n = branch.scale, branch.period
     y = np.column_stack([branch.states, branch.values / sc])
@@ -143,7 +145,8 @@ def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: 
         Y0 = lo + frac[:, None] * (hi - lo)
         s = s_lo + frac * (s_hi - s_lo)
         c = t @ y[i] + s
-        Y, M, D, ok = correct(branch.base, branch.name, sc, n, Y0, np.tile(t, (SECTIONS, 1)), c)
+        Y, M, D, ok = correct(branch.base, branch.name, sc, n, Y0, np.tile(t, (SECTIONS, 1)), c,
+                              steps_per_period=steps_per_period)
         if not ok.any():
             break
         f = np.where(ok, tf(np.where(ok[:, None, None], M, 0.0), np.where(ok[:, None], D, 0.0)), np.nan)
@@ -160,7 +163,8 @@ def locate(branch: Branch, i: int, kind: str, *, tol: float = 1e-8, max_rounds: 
     reverse = False
     if kind in ("fold", "turn"):
         kind = "fold"
-        pts, _, st = orbit_points(Points.of(branch.base, **{branch.name: [state[2] * sc]}), n, state[None, :2])
+        pts, _, st = orbit_points(Points.of(branch.base, **{branch.name: [state[2] * sc]}), n, state[None, :2],
+                                  steps_per_period=steps_per_period)
         if n % 2 == 0 and st[0] == 0 and _collapsed(pts[0]):
             kind, reverse = "period-doubling", True
     return Bifurcation(kind, branch.name, float(value), tuple(sorted((lo[2] * sc, hi[2] * sc))), n,
@@ -208,16 +212,14 @@ def _attractor(base, name, value, z0, S, rounds=AFTER_ROUNDS):
             lle = _engine.lyapunov_many(pt, [z[0]], [z[1]], steps_per_period=S)[0]
         pts = np.column_stack([r["poincare_X"][0], r["poincare_V"][0]])
         kind, period, _ = decide(pts, lle, k01=False)
+        label = motion_label(kind, period)
         if kind == "chaotic":
-            return 0, "chaos", None
+            return 0, label, None
         if kind == "periodic":
-            label = f"P{period}"
             guess = close_return_guess(pt, period, z[0], z[1], transient=0, steps_per_period=S)
             o = find_orbits(pt, period, guess[:, 0], guess[:, 1], steps_per_period=S)[0]
             if o.converged and o.stable:
                 return period, label, o
-        else:
-            label = kind
     return 0, label, None
 
 
@@ -260,7 +262,7 @@ def follow(params: Params, name: str, start: float, stop: float, *, x0: float = 
         if not ev:
             message = br.message
             break
-        b = locate(br, *ev[0], tol=tol)
+        b = locate(br, *ev[0], tol=tol, steps_per_period=S)
         delta = 1e-4 * abs(stop - start)          # past a doubling: no farther than 1 % of the last interval
         if b.kind == "period-doubling":
             delta = min(delta, 1e-2 * abs(b.value - prev))
@@ -273,12 +275,12 @@ def follow(params: Params, name: str, start: float, stop: float, *, x0: float = 
         elif b.kind == "period-doubling":
             if 2 * b.period > max_period:
                 bifs.append(replace(b, period_before=period, period_after=2 * b.period,
-                                    motion_after=f"P{2 * b.period}"))
+                                    motion_after=motion_label("periodic", 2 * b.period)))
                 message = f"stopped at the doubling into period {2 * b.period} > max_period={max_period}"
                 break
             new = _doubled(params, name, after, b, S)
         if new is not None:
-            p_after, lab = new.period, f"P{new.period}"
+            p_after, lab = new.period, new.label
         else:
             p_after, lab, new = _attractor(params, name, after, b.state, S)
         bifs.append(replace(b, period_before=period, period_after=p_after, motion_after=lab))
