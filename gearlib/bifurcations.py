@@ -104,6 +104,9 @@ class Path:
         return out
 
 
+#: Mesh periods of the transient at the start of ``follow`` (the attractor the path starts from).
+FOLLOW_TRANSIENT = 2000
+
 def feigenbaum(values) -> list:
     """feigenbaum(values) -> [delta_1, ...]: (l_k - l_{k-1}) / (l_{k+1} - l_k) of successive doubling values."""
     v = np.asarray(values, dtype=float)
@@ -225,7 +228,7 @@ def _attractor(base, name, value, z0, S, rounds=AFTER_ROUNDS):
 
 def follow(params: Params, name: str, start: float, stop: float, *, x0: float = 0.0, v0: float = 0.0,
            n: int = 100, max_events: int = 16, max_period: int = MAX_PERIOD, tol: float = 1e-8,
-           transient: int = 2000, steps_per_period: int = STEPS_PER_PERIOD) -> Path:
+           transient: int = FOLLOW_TRANSIENT, steps_per_period: int = STEPS_PER_PERIOD) -> Path:
     """follow(params, name, start, stop, *, x0=0.0, v0=0.0, n=100, max_events=16, max_period=64, tol=1e-8,
     transient=2000, steps_per_period=256) -> Path
 

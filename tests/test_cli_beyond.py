@@ -45,6 +45,22 @@ def test_bifurcations_json_is_ordered_along_the_sweep(capsys):
     assert any(p["period_after"] == 4 for p in pts)
 
 
+def test_bifurcations_solver_options_reach_follow(capsys):
+    """--steps and --transient are follow's steps_per_period and transient: the located values are those of
+    the library call with the same settings (and differ from the default resolution's)."""
+    from gearlib.bifurcations import follow
+
+    argv = ["bifurcations", "--load", "light", "--param", "zeta", "--start", "0.2", "--stop", "0.15", "--Omega", "1",
+            "--max-events", "1", "--json"]
+    coarse = _json(capsys, *argv, "--steps", "64", "--transient", "600")
+    path = follow(gl.paper_params("light", Omega=1.0), "zeta", 0.2, 0.15, max_events=1, steps_per_period=64,
+                  transient=600)
+    assert [p["value"] for p in coarse["points"]] == [b.value for b in path.bifurcations]
+    fine = _json(capsys, *argv)
+    assert coarse["points"][0]["kind"] == fine["points"][0]["kind"] == "period-doubling"
+    assert coarse["points"][0]["value"] != fine["points"][0]["value"]
+
+
 def test_basins_json_and_netcdf(capsys, tmp_path):
     f = tmp_path / "b.nc"
     out = _json(capsys, "basins", "--load", "light", "--Omega", "2.1", "--n", "5", "--out", str(f), "--json")

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import json
 
-from .options import add_param_options, params_from_args
+from ..bifurcations import FOLLOW_TRANSIENT
+from .options import add_param_options, add_solver_options, params_from_args
 
 ORDER = 50
 
@@ -22,7 +23,8 @@ def _run(args) -> int:
 
     p = params_from_args(args)
     path = follow(p, args.param, args.start, args.stop, x0=args.x0, v0=args.v0, n=args.n,
-                  max_events=args.max_events, max_period=args.max_period)
+                  max_events=args.max_events, max_period=args.max_period, transient=args.transient,
+                  steps_per_period=args.steps)
     rep = bifurcations_report(path)
     if args.json:
         print(json.dumps(rep))
@@ -52,5 +54,6 @@ def register(subparsers) -> None:
     p.add_argument("--n", type=int, default=100, help="continuation steps over the range, at least (default 100)")
     p.add_argument("--max-events", type=int, default=16, help="stop after this many bifurcations (default 16)")
     p.add_argument("--max-period", type=int, default=64, help="stop at a doubling beyond this period (default 64)")
+    add_solver_options(p, transient=FOLLOW_TRANSIENT, periods=None, auto=False)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)
