@@ -37,8 +37,7 @@ RK45_TABLE = 4096
 
 def _prepare(points, x0, v0):
     P = len(points)
-    x0 = np.ascontiguousarray(np.broadcast_to(np.asarray(x0, dtype=float), (P,)))
-    v0 = np.ascontiguousarray(np.broadcast_to(np.asarray(v0, dtype=float), (P,)))
+    x0, v0 = (np.ascontiguousarray(a) for a in _engine.initial_states(x0, v0, P))
     return P, x0, v0
 
 

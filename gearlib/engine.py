@@ -285,6 +285,12 @@ def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
     return r
 
 
+def initial_states(x0, v0, P: int):
+    """initial_states(x0, v0, P) -> (x0, v0) as float arrays (P,): scalars or (P,) arrays broadcast (read-only
+    views, no copies), the initial states of a batch of P points."""
+    return (np.broadcast_to(np.asarray(x0, dtype=float), (P,)), np.broadcast_to(np.asarray(v0, dtype=float), (P,)))
+
+
 def _auto(pts, x0, v0, S, max_transient):
     """The adaptive transient of one table group. The points still in their transient run together for
     AUTO_LAUNCH periods per kernel call (its Poincare points recorded); after every AUTO_BLOCK periods
@@ -357,8 +363,7 @@ def run_batch(points, x0, v0, *, transient, periods: int, steps_per_period: int 
     if warn:
         check_transient(points, transient)
     P = len(points)
-    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
-    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    x0, v0 = initial_states(x0, v0, P)
     Q = int(samples_per_period)
     nsq = int(series_periods) * Q
     out = {"poincare_X": np.full((P, periods), np.nan), "poincare_V": np.full((P, periods), np.nan),
@@ -391,8 +396,7 @@ def auto_transient(points, x0, v0, *, max_transient: int = TRANSIENT,
     at most ``max_transient``. A fixed-transient run with these periods reproduces the auto run bit for bit
     (``cli.state`` uses it for ``--transient auto``)."""
     P = len(points)
-    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
-    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    x0, v0 = initial_states(x0, v0, P)
     out = np.zeros(P, np.int64)
     for pts, idx, S in step_groups(points, steps_per_period):
         out[idx] = _auto(pts, x0[idx], v0[idx], S, int(max_transient))[2]
@@ -409,8 +413,7 @@ def lyapunov_many(points, x0, v0, *, transient: int = LLE_TRANSIENT, periods: in
     NaN where the trajectory diverges."""
     P = len(points)
     out = np.full(P, np.nan)
-    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
-    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    x0, v0 = initial_states(x0, v0, P)
     for pts, idx, S in step_groups(points, steps_per_period):
         grid, K, D, C, Sn = step_tables(_template(pts), S)
         T, z2, Fm, Ac, As, b = point_arrays(pts)
@@ -450,8 +453,7 @@ def monodromy(points, x0, v0, *, periods: int, steps_per_period: int = STEPS_PER
     orbit through (x0, v0) are the eigenvalues of M for periods = n (Parker & Chua, "Practical Numerical
     Algorithms for Chaotic Systems", 1989, Ch. 5). Diverged points have status 1 and NaN data."""
     P = len(points)
-    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (P,))
-    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (P,))
+    x0, v0 = initial_states(x0, v0, P)
     final = np.full((P, 2), np.nan)
     M = np.full((P, 2, 2), np.nan)
     status = np.zeros(P, np.int64)

@@ -258,8 +258,7 @@ def find_orbits(points, period: int, x0=None, v0=None, *, tol: float = NEWTON_TO
     if x0 is None and v0 is None:
         z0 = close_return_guess(points, n, transient=transient, steps_per_period=steps_per_period)
     else:
-        x0 = np.broadcast_to(np.asarray(0.0 if x0 is None else x0, dtype=float), (P,))
-        v0 = np.broadcast_to(np.asarray(0.0 if v0 is None else v0, dtype=float), (P,))
+        x0, v0 = _engine.initial_states(0.0 if x0 is None else x0, 0.0 if v0 is None else v0, P)
         for a, b in zip(x0, v0):
             _engine.check_state(a, b)
         z0 = np.column_stack([x0, v0])
