@@ -49,9 +49,10 @@ SWEEP_PERIODS = 200
 SWEEP_STEPS = 256
 #: Floating-point operations per point-step of the sweep kernel's vector pass in the transient periods (the
 #: bulk of the work; shared zeta, phi = 0: the benchmark's case), counted in the generated AVX-512 assembly
-#: of that loop (8 point-steps per iteration, ``kernel_loops()``): 23 FMA (2 each) + 7 adds + 6 subtracts +
-#: 3 multiplies per lane; min, max, abs and compares not counted (docs/engine.md, "Work per step"). The
-#: same count for the kernel of branch house was 67 (24 FMA, 8 mul, 6 add, 5 sub).
+#: of that loop (8 point-steps per iteration, ``kernel_loops()``): 27 FMA (2 each) + 5 adds + 3 multiplies
+#: per lane; min, max and compares not counted (docs/engine.md, "Work per step"; docs/model.md §7). The
+#: same count was 62 before the region pass (23 FMA, 7 adds, 6 subtracts, 3 multiplies) and 67 for the
+#: kernel of branch house (24 FMA, 8 mul, 6 add, 5 sub).
 FLOPS_PER_POINT_STEP = 62
 
 

@@ -276,7 +276,8 @@ def _may_cross(xx, xn, vv, vn, h, bb):
 @njit(cache=True, inline="always")
 def _crosses(xx, xn, vv, vn, h3, b2, m2):
     """True if the cubic Hermite interpolant H of the step (X = xx, xn and X' = vv, vn at its ends, step
-    h = 3 h3) can reach |X| = b on [0, 1]: branch-free, no division.
+    h = 3 h3) can reach |X| = b on [0, 1]: branch-free, no division. (The vector pass uses ``_leaves``, the
+    same hull against the start's region; this region-free form is its reference in the tests.)
 
     H is a cubic with Bernstein coefficients xx, xx + h vv/3, xn - h vn/3, xn, so it lies in [lo, hi],
     the range of these four numbers (convex hull property). That interval contains +b or -b iff
