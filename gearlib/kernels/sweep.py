@@ -371,6 +371,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                                           x[p], v[p], True)
                             x[p] = xn
                             v[p] = vn
+                            sl[p], ol[p], lr[p], hr[p] = region_line(xn, vn, bb)  # the region of the new state
                             redo[p, 0] += 1
                             if ext[2] > 0.0:
                                 redo[p, 1] += 1
@@ -383,11 +384,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                 if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
                                     fmin[p] = min(fmin[p], 0.0)
                                     fmax[p] = max(fmax[p], 0.0)
-                    for w in range(nw):  # the region of every redone lane's new state
-                        if cw[w] != 0:
-                            for p in range(8 * w, 8 * w + 8):
-                                if cand[p] != 0:
-                                    sl[p], ol[p], lr[p], hr[p] = region_line(x[p], v[p], bl[p])
                 if s_on:
                     while q < Q and sj[q] == j:
                         th = sth[q]
