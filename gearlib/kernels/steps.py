@@ -401,8 +401,8 @@ def _rk4_region(xx, vv, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     """``_rk4_core`` with f(X) of one region of eq. (16) at every stage: f = sl X + ol (one FMA) with
     (sl, ol) = (1, -b) above +b, (1, b) below -b, (0, 0) in the dead zone (``region_line``). Inside its
     region this is bit for bit ``_f`` (fma(1, x, -b) = x - b, fma(0, x, 0) = +0 = x - x), so a step whose
-    cubic stays in the region of its start (``_crosses`` false) gets the bits of ``_rk4_core`` unless a
-    stage point strays over the kink; the steps ``_crosses`` flags are redone with ``_rk4_core``.
+    cubic stays in the region of its start (``_leaves`` false) gets the bits of ``_rk4_core`` unless a
+    stage point strays over the kink; the steps ``_leaves`` flags are redone with ``_rk4_core``.
     Returns (X, X')."""
     k1 = _fma(-K0, _fma(sl, xx, ol), _fma(-c0, vv, g0))
     x2 = _fma(hh, vv, xx)

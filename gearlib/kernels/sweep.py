@@ -34,7 +34,8 @@ from .steps import (DIVERGENCE_LIMIT, _f, _first_crossing, _leaves, _fma, _herm,
                     _rk4_core, _rk4_region, _turns_near_kink, region_line, step_point)
 
 
-#: Lanes per chunk are padded to a multiple of this (LLVM's vector loop takes 2 x 8 points per iteration).
+#: Lanes per chunk are padded to a multiple of this (the vector loops, 8 points per iteration, then run
+#: whole: no scalar remainder).
 LANES = CHUNK_LANES
 
 
@@ -67,8 +68,9 @@ def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1
 
 @njit(cache=True, inline="always")
 def _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, zu, phi0):
-    """Transient periods, one point: the RK4 step and the crossing test; True if the step may cross.
-    Per-point arrays: T, b, -b, 2b, the rounding margin, 2 zeta, Fm, Ac, As; tb = the step's scalars
+    """Transient periods, one point: the RK4 step with f of the start's region and the region test; True if
+    the step may leave the region. Per-point arrays: T, (sl, ol) and the region's ends (lr, hr) of
+    ``steps.region_line``, 2 zeta, Fm, Ac, As; tb = the step's scalars
     (its length du in mesh periods and du/2, 2 zeta D if shared, K, D, cos and sin at the step's start,
     midpoint and end). h = du T, h/2 = (du/2) T and h/6 have the bits of ``steps._rk4_stages``' h,
     0.5 h and h (1/6) (scaling by 1/2 is exact)."""
@@ -135,8 +137,8 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr,
 
 @njit(cache=True, inline="always")
 def _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0):
-    """The step of point p from its start (xs, vs) with f itself at every stage: the bits of the recorded
-    pass (``_lane_rec``) and of ``steps._rk4_stages``."""
+    """The step of point p from its start (xs, vs) with f itself at every stage (``steps._rk4_core``: the bits
+    of ``steps._rk4_stages``), for a step the vector pass flagged."""
     du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     T = Tl[p]
     h = du * T
