@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
-from scipy.integrate import solve_ivp
 
 from . import engine as _engine
 from .analysis import classify
@@ -111,6 +110,8 @@ def _segment_fits(params, edges):
 
 
 def _reference(params, transient, periods, x0, v0, Q, rtol, atol):
+    from scipy.integrate import solve_ivp  # on first use: `import gearlib` stays light (~0.3 s less)
+
     p = params
     T = 2 * np.pi / p.Omega
     edges = np.append(p.gear.mesh_breakpoints, 1.0)

@@ -21,9 +21,9 @@ not computed). A sweep that would need more than half of the machine's memory wi
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from . import engine as _engine
 from . import executor as _executor
@@ -31,6 +31,9 @@ from .analysis import IMPACT_STATES, MAX_PERIOD, impact_codes
 from .engine import PERIODS, START_MODES, STEPS_PER_PERIOD, TRANSIENT, Points
 from .model import FLOAT_FIELDS, Params
 from .validate import choice, integer, numbers, renamed
+
+if TYPE_CHECKING:  # annotations only; xarray is imported where a Dataset is built
+    import xarray as xr
 
 __all__ = ["sweep", "sweep_grid", "SWEEPABLE", "START_MODES", "KEEP_MODES", "RENAMED", "Varied",
            "ShortRecordWarning", "short_record_message", "memory_per_point", "check_memory", "cost_per_point",
@@ -300,6 +303,8 @@ def _dataset(run, dims, coords, shape, b, params, settings, Q, keep):
         data["lle"] = (dims, rs(res["lle"]))
     if "transient" in res:  # transient="auto": the transient periods each point ran
         data["transient_periods"] = (dims, rs(res["transient"]))
+    import xarray as xr  # imported on first use: `import gearlib` stays light (~0.2 s less)
+
     ds = xr.Dataset(data, coords=dict(coords, sample=np.arange(periods)))
     from . import store as _store
 
