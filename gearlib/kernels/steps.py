@@ -374,26 +374,12 @@ def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, 
     the first stage's acceleration k1 and the stage positions x2, x3, x4 (for the variational equation).
     Written with explicit fused multiply-adds (``_fma``): fewer roundings and about 1.6x the throughput of
     separate multiplies and adds."""
-    hh = 0.5 * h
     g0 = _fma(ac, C0, _fma(-as_, S0, fm))
     gm = _fma(ac, Cm, _fma(-as_, Sm, fm))
     g1 = _fma(ac, C1, _fma(-as_, S1, fm))
-    c0 = zz * D0
-    cm = zz * Dm
-    c1 = zz * D1
-    k1 = _fma(-K0, _f(xx, bb), _fma(-c0, vv, g0))
-    x2 = _fma(hh, vv, xx)
-    v2 = _fma(hh, k1, vv)
-    k2 = _fma(-Km, _f(x2, bb), _fma(-cm, v2, gm))
-    x3 = _fma(hh, v2, xx)
-    v3 = _fma(hh, k2, vv)
-    k3 = _fma(-Km, _f(x3, bb), _fma(-cm, v3, gm))
-    x4 = _fma(h, v3, xx)
-    v4 = _fma(h, k3, vv)
-    k4 = _fma(-K1, _f(x4, bb), _fma(-c1, v4, g1))
-    hs = h * (1.0 / 6.0)
-    return (_fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1,
-            x2, x3, x4)
+    xn, vn, k1, _f0, x2, x3, x4 = _rk4_core(xx, vv, h, 0.5 * h, h * (1.0 / 6.0), bb, -bb, zz * D0, zz * Dm,
+                                             zz * D1, g0, gm, g1, K0, Km, K1)
+    return xn, vn, k1, x2, x3, x4
 
 
 @njit(cache=True, inline="always")
@@ -448,10 +434,10 @@ def _leaves(xx, xn, vv, vn, h3, lo_r, hi_r):
 
 @njit(cache=True, inline="always")
 def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
-    """The arithmetic of ``_rk4_stages`` with its per-point and per-step factors supplied: hh = h/2,
-    hs = h/6, nb = -b, c = 2 zeta D and g = Fm + Fa Omega^2 cos(.) at the step's start, midpoint and end
+    """The RK4 arithmetic of ``_rk4_stages`` (which calls it) with its per-point and per-step factors
+    supplied: hh = h/2, hs = h/6, nb = -b, c = 2 zeta D and g = Fm + Fa Omega^2 cos(.) at the step's start, midpoint and end
     (bit for bit the same operations, so the sweep kernel can hoist them out of its inner loop).
-    Returns (X, X', k1, f(X) at the start)."""
+    Returns (X, X', k1, f(X) at the start, the stage positions x2, x3, x4)."""
     f0 = xx - max(nb, min(xx, bb))
     k1 = _fma(-K0, f0, _fma(-c0, vv, g0))
     x2 = _fma(hh, vv, xx)
@@ -463,4 +449,5 @@ def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     x4 = _fma(h, v3, xx)
     v4 = _fma(h, k3, vv)
     k4 = _fma(-K1, x4 - max(nb, min(x4, bb)), _fma(-c1, v4, g1))
-    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1, f0
+    return (_fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1, f0,
+            x2, x3, x4)

@@ -147,7 +147,8 @@ def _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0):
     bb = bl[p]
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
                                      C0, Cm, C1, S0, Sm, S1)
-    xn, vn, _k1, _f0 = _rk4_core(xs[p], vs[p], h, hh, hs, bb, -bb, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    xn, vn, _k1, _f0, _x2, _x3, _x4 = _rk4_core(xs[p], vs[p], h, hh, hs, bb, -bb, c0, cm, c1, g0, gm, g1, K0, Km,
+                                                 K1)
     return xn, vn
 
 
@@ -180,7 +181,8 @@ def _plain_gen(n, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
 def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, True)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
+                          True, True)
     return anyc
 
 
@@ -188,7 +190,8 @@ def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, 
 def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, True, False)
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
+                          True, False)
     return anyc
 
 
@@ -249,7 +252,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             bl[p] = b[i]
         xs = np.empty(m)  # the start of the current step (the scalar path redoes a step from it)
         vs = np.empty(m)
-        nbl = np.empty(m)
         sl = np.empty(m)  # f(X) = sl X + ol in the region of the lane's state (steps._rk4_region)
         ol = np.empty(m)
         lr = np.empty(m)  # the ends of that region, for steps._leaves
@@ -257,7 +259,6 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
         zu = True
         phi0 = True
         for p in range(m):
-            nbl[p] = -bl[p]
             sl[p], ol[p], lr[p], hr[p] = region_line(x[p], v[p], bl[p])
             zu = zu and zl[p] == zl[0]
             phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
@@ -305,14 +306,14 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 tb = (du, 0.5 * du, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
                 if rec:
                     if zu and phi0:
-                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl,
-                                            asl, tb)
+                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl,
+                                            fl, acl, asl, tb)
                     elif zu:
-                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl,
-                                       tb)
+                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl,
+                                       acl, asl, tb)
                     else:
-                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl,
-                                        tb)
+                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl,
+                                        acl, asl, tb)
                 elif zu and phi0:
                     anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb)
                 elif zu:
@@ -365,7 +366,8 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                 # (a crossing the vector test did not flag: never expected; split it anyway)
                             # the old vector test's verdict (steps._may_cross): a step it did not flag kept the
                             # vector result and no turning point in the extremes; keep that where nothing crosses
-                            flagged_before = _may_cross(xs[p], x[p], vs[p], v[p], h, bb)
+                            # (the extremes of the recorded periods only: not evaluated in the transient)
+                            flagged_before = rec and _may_cross(xs[p], x[p], vs[p], v[p], h, bb)
                             ext[0] = np.inf
                             ext[1] = -np.inf
                             xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, h, j, u0, du,
@@ -395,7 +397,7 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                             # the first stage's acceleration of the step, as in the vector pass
                             _c0, _cm, _c1, g0, _gm, _g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s,
                                                                  D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
-                            k1 = _fma(-K0, xs[p] - max(nbl[p], min(xs[p], bl[p])), _fma(-_c0, vs[p], g0))
+                            k1 = _fma(-K0, _f(xs[p], bl[p]), _fma(-_c0, vs[p], g0))
                             a1 = fl[p] + acl[p] * C1 - asl[p] * S1 - zl[p] * D1 * v[p] - K1 * _f(x[p], bl[p])
                             out_sX[P_, s_base + q] = _herm(xs[p], x[p], h * vs[p], h * v[p], th) if not dead[p] else np.nan
                             out_sV[P_, s_base + q] = _herm(vs[p], v[p], h * k1, h * a1, th) if not dead[p] else np.nan
