@@ -276,7 +276,7 @@ def _kernel(pts, x0, v0, S, n_trans, n_rec, Q=4, n_series=0, strobe=False):
     r = {"poincare_X": np.empty((n, n_rec)), "poincare_V": np.empty((n, n_rec)), "extremes": np.empty((n, 4)),
          "status": np.empty(n, np.int64), "final": np.empty((n, 2)), "series_X": np.full((n, nsq), np.nan),
          "series_V": np.full((n, nsq), np.nan), "strobe_X": np.empty((n, n_trans if strobe else 0)),
-         "strobe_V": np.empty((n, n_trans if strobe else 0)), "redo": np.empty((n, 3), np.int64)}
+         "strobe_V": np.empty((n, n_trans if strobe else 0)), "redo": np.empty((n, 2), np.int64)}
     with numba.parallel_chunksize(1):  # chunks handed out one at a time: their costs differ (crossings)
         _k.run_points(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), T, z2, Fm, Ac, As,
                       b, grid, K, D, C, Sn, int(n_trans), int(n_rec), sj, sth, int(n_series),
@@ -306,7 +306,7 @@ def _auto(pts, x0, v0, S, max_transient):
     x = np.array(x0, dtype=float)
     v = np.array(v0, dtype=float)
     used = np.full(n, int(max_transient), np.int64)
-    redo = np.zeros((n, 3), np.int64)
+    redo = np.zeros((n, 2), np.int64)
     H = MAX_PERIOD + max(2 * MAX_PERIOD, CONVERGED_WINDOW)  # the points the rule needs for n = MAX_PERIOD
     hX = np.empty((n, 0))  # the last (up to H) Poincare points of the active points, in their order
     hV = np.empty((n, 0))
@@ -354,8 +354,8 @@ def run_batch(points, x0, v0, *, transient, periods: int, steps_per_period: int 
     ``extremes`` (P, 4): x_min, x_max, Fk_min, Fk_max over the recorded periods; ``status`` (P,) 0 ok,
     1 diverged; ``final`` (P, 2); ``series_X``, ``series_V`` (P, series_periods * samples_per_period):
     uniform samples over the last ``series_periods`` recorded periods; ``transient`` (P,) the transient
-    periods each point ran; ``steps_per_period`` (P,) the steps per period it used; ``redo`` (P, 3) steps
-    redone by the scalar path, of them steps with a located crossing, turning-point-only steps. A diverged
+    periods each point ran; ``steps_per_period`` (P,) the steps per period it used; ``redo`` (P, 2) steps
+    redone by the scalar path, of them steps with a located crossing. A diverged
     point has NaN data. ``warn``: ``check_transient`` (a UserWarning for a transient shorter than a few
     damping time constants)."""
     transient = transient_arg(transient)
@@ -370,7 +370,7 @@ def run_batch(points, x0, v0, *, transient, periods: int, steps_per_period: int 
            "extremes": np.full((P, 4), np.nan), "status": np.zeros(P, np.int64), "final": np.full((P, 2), np.nan),
            "series_X": np.full((P, nsq), np.nan), "series_V": np.full((P, nsq), np.nan),
            "transient": np.zeros(P, np.int64), "steps_per_period": np.zeros(P, np.int64),
-           "redo": np.zeros((P, 3), np.int64)}
+           "redo": np.zeros((P, 2), np.int64)}
     for pts, idx, S in step_groups(points, steps_per_period):
         xs, vs = x0[idx], v0[idx]
         if transient == AUTO:

@@ -17,12 +17,10 @@ the sin(phi) term of the forcing is left out when every point has phi = 0 (As = 
 fma(-0, S, Fm) = Fm); the step start of every point is stored unconditionally (a store port is free, a
 masked store costs vector instructions).
 
-In the recorded periods the extremes x_min, x_max also take the cubic's turning point inside a step that
-turns near the kink by the bound ``steps._turns_near_kink`` (as the scalar path did for every step it was
-given before the new test): the vector pass marks those steps and the scalar path evaluates, for those
-without a crossing, the turning point only. A step that may leave its region leaves its end out of the
-vector pass's extremes; the scalar path puts in what the plain step gave (its end and end load), then the
-located crossings.
+In the recorded periods the extremes x_min, x_max, Fk_min, Fk_max are taken over the step nodes (each at the
+start of the next step, when it is the state the scalar path left: no blend of flagged lanes; the load with
+the stiffness on both sides of the node), and, for the steps the scalar path splits or checks, the located
+crossings (X = +-b, Fk = 0) and the turning points of the step's cubic Hermite inside the step.
 """
 from __future__ import annotations
 
@@ -30,8 +28,7 @@ import numpy as np
 from numba import njit, prange
 
 from .grid import CHUNK_LANES
-from .steps import (DIVERGENCE_LIMIT, _f, _first_crossing, _leaves, _fma, _herm, _may_cross,
-                    _rk4_core, _rk4_region, _turns_near_kink, region_line, step_point)
+from .steps import DIVERGENCE_LIMIT, _f, _fma, _herm, _leaves, _rk4_core, _rk4_region, region_line, step_point
 
 
 #: Lanes per chunk are padded to a multiple of this (the vector loops, 8 points per iteration, then run
@@ -94,14 +91,12 @@ def _lane_plain(p, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
 
 
 @njit(cache=True, inline="always")
-def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb, zu,
+def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp, zu,
               phi0):
-    """Recorded periods, one point: ``_lane_plain`` plus the node extremes of X and of the load Fk = K f(X)
-    just after the step's start and just before its end, with f of the start's region; a step that may leave
-    the region (cand bit 0) leaves its end out of the extremes (the scalar path redoes it with f itself and
-    puts in what this pass took before: its end and end load, then the located crossings). cand bit 1 marks
-    a step whose X' changes sign near the kink by the bound ``steps._turns_near_kink`` (the scalar path puts
-    its turning point into the extremes). True if either bit is set."""
+    """Recorded periods, one point: ``_lane_plain`` plus the node extremes at the step's start, the state the
+    previous step ended in (redone by the scalar path where that step was flagged): X and the load Fk = K f(X)
+    with the stiffness just after the start (K0) and just before it (Kp, the previous step's end: the two
+    sides of a stiffness jump). f of the start's region is f itself (``steps._rk4_region``)."""
     du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
     xx = x[p]
     vv = v[p]
@@ -111,7 +106,6 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr,
     h = du * T
     hh = hdu * T
     hs = h * (1.0 / 6.0)
-    bb = bl[p]
     s_ = sl[p]
     o_ = ol[p]
     c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
@@ -120,19 +114,15 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr,
     x[p] = xn
     v[p] = vn
     cc = _leaves(xx, xn, vv, vn, hs + hs, lr[p], hr[p])
-    fk0 = K0 * _fma(s_, xx, o_)             # load just after the step's start (after a stiffness jump)
-    fk = K1 * _fma(s_, xn, o_)              # and just before its end (in the region: f itself)
-    xlo = np.inf if cc else xn
-    xhi = -np.inf if cc else xn
-    fke = fk0 if cc else fk
-    xmin[p] = min(xmin[p], xlo)
-    xmax[p] = max(xmax[p], xhi)
-    fmin[p] = min(fmin[p], min(fke, fk0))
-    fmax[p] = max(fmax[p], max(fke, fk0))
-    # steps._turns_near_kink (the same arithmetic without its short-circuit "and")
-    turn = (vv * vn <= 0.0) & (abs(abs(xn) - bb) <= 2.0 * h * (abs(vv) + abs(vn)))
-    cand[p] = np.uint8(cc) | (np.uint8(turn) << np.uint8(1))
-    return cc | turn
+    cand[p] = cc
+    fx = _fma(s_, xx, o_)
+    fa = K0 * fx
+    fb = Kp * fx
+    xmin[p] = min(xmin[p], xx)
+    xmax[p] = max(xmax[p], xx)
+    fmin[p] = min(fmin[p], min(fa, fb))
+    fmax[p] = max(fmax[p], max(fa, fb))
+    return cc
 
 
 @njit(cache=True, inline="always")
@@ -178,28 +168,28 @@ def _plain_gen(n, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
 
 
 @njit(cache=True, inline="always")
-def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
+def _rec_zu_phi0(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp,
                           True, True)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
+def _rec_zu(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp,
                           True, False)
     return anyc
 
 
 @njit(cache=True, inline="always")
-def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb):
+def _rec_gen(n, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp):
     anyc = False
     for p in range(n):
-        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl, acl, asl, tb,
+        anyc |= _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb, Kp,
                           False, False)
     return anyc
 
@@ -217,8 +207,8 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
     Fk_min, Fk_max over the recorded periods (nodes, located crossings and interpolated turning points);
     out_status (P,) 0 ok / 1 diverged; out_final (P, 2); series X, V (P, n_series*Q) at the sample
     positions (sj, sth) over the last n_series periods; out_tX, out_tV (P, n_trans) the Poincare points of
-    the transient periods (or (P, 0): not recorded); out_redo (P, 3): steps redone by the scalar path, of
-    them steps with a located crossing, and turning-point-only steps of the recorded periods.
+    the transient periods (or (P, 0): not recorded); out_redo (P, 2): steps redone by the scalar path, and of
+    them the steps with a located crossing.
     """
     P = X0.size
     S = grid.size - 1
@@ -263,14 +253,14 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             zu = zu and zl[p] == zl[0]
             phi0 = phi0 and asl[p] == 0.0 and not (fl[p] == 0.0 and np.signbit(fl[p]))
         nw = m // 8
-        cand = np.zeros(m, np.uint8)  # bit 0 crossing, bit 1 X' changes sign; scanned 8 at a time via cw
+        cand = np.zeros(m, np.uint8)  # 1: the step may leave its region; scanned 8 at a time via cw
         cw = cand.view(np.uint64)
         dead = np.zeros(m, np.bool_)
         xmin = np.empty(m)
         xmax = np.empty(m)
         fmin = np.empty(m)
         fmax = np.empty(m)
-        redo = np.zeros((m, 3), np.int64)
+        redo = np.zeros((m, 2), np.int64)
         ext = np.empty(3)
         for per in range(n_trans + n_rec):
             rec = per >= n_trans
@@ -304,16 +294,17 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                 cms = z0 * Dm
                 c1s = z0 * D1
                 tb = (du, 0.5 * du, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1)
+                Kp = K[j - 1, 2] if j > 0 else K[S - 1, 2]  # the stiffness just before the step's start
                 if rec:
                     if zu and phi0:
-                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl,
-                                            fl, acl, asl, tb)
+                        anyc = _rec_zu_phi0(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl,
+                                            fl, acl, asl, tb, Kp)
                     elif zu:
-                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl,
-                                       acl, asl, tb)
+                        anyc = _rec_zu(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl,
+                                       acl, asl, tb, Kp)
                     else:
-                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, bl, sl, ol, lr, hr, zl, fl,
-                                        acl, asl, tb)
+                        anyc = _rec_gen(m, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr, zl, fl,
+                                        acl, asl, tb, Kp)
                 elif zu and phi0:
                     anyc = _plain_zu_phi0(m, x, v, xs, vs, cand, Tl, sl, ol, lr, hr, zl, fl, acl, asl, tb)
                 elif zu:
@@ -325,67 +316,28 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                         if cw[w] == 0:
                             continue
                         for p in range(8 * w, 8 * w + 8):
-                            flag = cand[p]
-                            if flag == 0 or dead[p]:
+                            if cand[p] == 0 or dead[p]:
                                 continue
                             h = du * Tl[p]
                             bb = bl[p]
-                            if flag & 1:
-                                # the vector pass took f of the start's region (steps._rk4_region); redo the step
-                                # with f itself, as the crossing location expects, and put into the extremes
-                                # what the vector pass leaves out for these steps: the end and its load
-                                xe, ve = _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0)
-                                x[p] = xe
-                                v[p] = ve
-                                if rec:
-                                    fk = K1 * _f(xe, bb)
-                                    xmin[p] = min(xmin[p], xe)
-                                    xmax[p] = max(xmax[p], xe)
-                                    fmin[p] = min(fmin[p], fk)
-                                    fmax[p] = max(fmax[p], fk)
-                            if flag == 2:
-                                # the step turns near the kink (steps._turns_near_kink), no crossing: the scalar
-                                # location would return the vector result and put the cubic's turning point
-                                # into the extremes
-                                xx = xs[p]
-                                vv = vs[p]
-                                if not _turns_near_kink(x[p], vv, v[p], h, bb):
-                                    continue
-                                s, e1, e2 = _first_crossing(xx, x[p], h * vv, h * v[p], bb, 1e-9)
-                                if s < 0.0 or s >= 1.0 - 1e-12:
-                                    redo[p, 2] += 1
-                                    if e1 >= 0.0:
-                                        y = _herm(xx, x[p], h * vv, h * v[p], e1)
-                                        xmin[p] = min(xmin[p], y)
-                                        xmax[p] = max(xmax[p], y)
-                                    if e2 >= 0.0:
-                                        y = _herm(xx, x[p], h * vv, h * v[p], e2)
-                                        xmin[p] = min(xmin[p], y)
-                                        xmax[p] = max(xmax[p], y)
-                                    continue
-                                # (a crossing the vector test did not flag: never expected; split it anyway)
-                            # the old vector test's verdict (steps._may_cross): a step it did not flag kept the
-                            # vector result and no turning point in the extremes; keep that where nothing crosses
-                            # (the extremes of the recorded periods only: not evaluated in the transient)
-                            flagged_before = rec and _may_cross(xs[p], x[p], vs[p], v[p], h, bb)
+                            # the vector pass took f of the start's region (steps._rk4_region); redo the step with
+                            # f itself, as the crossing location expects
+                            xe, ve = _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0)
                             ext[0] = np.inf
                             ext[1] = -np.inf
                             xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, h, j, u0, du,
                                                           K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bb, False, ext,
-                                                          x[p], v[p], True)
+                                                          xe, ve, True)
                             x[p] = xn
                             v[p] = vn
                             sl[p], ol[p], lr[p], hr[p] = region_line(xn, vn, bb)  # the region of the new state
                             redo[p, 0] += 1
                             if ext[2] > 0.0:
                                 redo[p, 1] += 1
-                            if rec and (ext[2] > 0.0 or flagged_before):
-                                fk = K1 * _f(xn, bb)
-                                xmin[p] = min(min(xmin[p], ext[0]), xn)
-                                xmax[p] = max(max(xmax[p], ext[1]), xn)
-                                fmin[p] = min(fmin[p], fk)
-                                fmax[p] = max(fmax[p], fk)
-                                if ext[2] > 0.0:  # a located crossing |X| = b: f and Fk vanish there
+                            if rec:  # the located crossings (f and Fk vanish there) and the cubic's turning points
+                                xmin[p] = min(xmin[p], ext[0])
+                                xmax[p] = max(xmax[p], ext[1])
+                                if ext[2] > 0.0:
                                     fmin[p] = min(fmin[p], 0.0)
                                     fmax[p] = max(fmax[p], 0.0)
                 if s_on:
@@ -411,6 +363,13 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                     x[p] = 0.0
                     v[p] = 0.0
                     sl[p], ol[p], lr[p], hr[p] = region_line(0.0, 0.0, bl[p])
+        for p in range(m):  # the last node of the recording, just before the period's end
+            if n_rec > 0 and not dead[p]:
+                xmin[p] = min(xmin[p], x[p])
+                xmax[p] = max(xmax[p], x[p])
+                fk = K[S - 1, 2] * _f(x[p], bl[p])
+                fmin[p] = min(fmin[p], fk)
+                fmax[p] = max(fmax[p], fk)
         for p in range(n):
             out_status[lo + p] = 1 if dead[p] else 0
             out_final[lo + p, 0] = x[p] if not dead[p] else np.nan
@@ -419,5 +378,5 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
             out_ext[lo + p, 1] = xmax[p] if not dead[p] else np.nan
             out_ext[lo + p, 2] = fmin[p] if not dead[p] else np.nan
             out_ext[lo + p, 3] = fmax[p] if not dead[p] else np.nan
-            for k in range(3):
+            for k in range(2):
                 out_redo[lo + p, k] = redo[p, k]
