@@ -16,4 +16,4 @@ from .analysis import Motion, classify
 __all__ = ["GearPair", "paper_gear", "Params", "paper_params", "Response", "simulate", "largest_lyapunov",
            "sweep", "classify", "Motion", "__version__"]
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"

@@ -103,7 +103,7 @@ def _count_old_new(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec
             ext[0] = np.inf
             ext[1] = -np.inf
             xn, vn, _a, _b = steps.step_point(x, v, 0.0, 0.0, h, j, grid[j], du, K, D, C, Sn, z2, Fm, Ac, As, b,
-                                              False, ext, xn, vn, True)
+                                              False, ext, xn, vn, 0.0, 0.0, True)
             x = xn
             v = vn
     return real, old, new, x, v
@@ -126,24 +126,52 @@ def test_redo_steps_on_an_impacting_orbit_are_crossings():
     assert new - real <= 0.05 * new, (new, real)  # ... the new test meets it
 
 
-@pytest.mark.parametrize("params", [HEAVY.replace(Omega=0.5686), LIGHT.replace(Omega=1.2), LIGHT.replace(Omega=2.1)])
-def test_region_pass_has_the_bits_of_the_plain_step_with_f(params):
-    """The vector pass takes f of the start's region at every stage (steps._rk4_region, one FMA instead of
-    the clip) and the region test steps._leaves; the steps it flags are redone with f itself. On impacting
-    orbits (crossings every period) the kernel must give the bits of the plain per-point loop: RK4 with f at
-    every stage, every step through steps.step_point."""
-    grid, K, D, C, Sn = engine.step_tables(params)
-    T, z2, Fm, Ac, As, b = engine.point_arrays([params])
-    real, _old, _new, x, v = _count_old_new(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn,
-                                            100, 60)
-    r = engine.run_batch([params], [0.0], [0.0], transient=100, periods=60)
-    assert real > 30 and r["redo"][0, 1] > 60  # crossings throughout
-    assert r["final"][0, 0] == x and r["final"][0, 1] == v
-
-
 @njit(cache=False)
 def _fma(a, b, c):
     return steps._fma(a, b, c)
+
+
+@njit(cache=False)
+def _region_loop(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_periods):
+    """The kernel's semantics one point at a time, every step through steps.step_point: the trial step is RK4
+    with f of the start's region at every stage (steps._rk4_region, the coefficients as the kernel forms
+    them), the crossing located on its cubic Hermite and the step split there."""
+    S = grid.size - 1
+    ext = np.empty(3)
+    crossings = 0
+    for _per in range(n_periods):
+        for j in range(S):
+            du = grid[j + 1] - grid[j]
+            h = du * T
+            hh = (0.5 * du) * T
+            hs = h * (1.0 / 6.0)
+            sl, ol, _lo, _hi = steps.region_line(x, v, b)
+            g0 = _fma(Ac, C[j, 0], _fma(-As, Sn[j, 0], Fm))
+            gm = _fma(Ac, C[j, 1], _fma(-As, Sn[j, 1], Fm))
+            g1 = _fma(Ac, C[j, 2], _fma(-As, Sn[j, 2], Fm))
+            xt, vt = steps._rk4_region(x, v, h, hh, hs, sl, ol, z2 * D[j, 0], z2 * D[j, 1], z2 * D[j, 2],
+                                       g0, gm, g1, K[j, 0], K[j, 1], K[j, 2])
+            ext[0] = np.inf
+            ext[1] = -np.inf
+            x, v, _a, _b = steps.step_point(x, v, 0.0, 0.0, h, j, grid[j], du, K, D, C, Sn, z2, Fm, Ac, As, b,
+                                            False, ext, xt, vt, 0.0, 0.0, True)
+            crossings += ext[2] > 0.0
+    return crossings, x, v
+
+
+@pytest.mark.parametrize("params", [HEAVY.replace(Omega=0.5686), LIGHT.replace(Omega=1.2), LIGHT.replace(Omega=2.1),
+                                    LIGHT.replace(Omega=1.0, b=0.3, zeta=0.03)])
+def test_region_pass_has_the_bits_of_the_per_point_loop(params):
+    """The vector pass takes f of the start's region at every stage (steps._rk4_region, one FMA instead of
+    the clip) and the region test steps._leaves; only the steps it flags go to steps.step_point. On impacting
+    orbits (crossings every period) the kernel must give the bits of the per-point loop that sends every step
+    through steps.step_point: the test skips no step that crosses and changes no step that does not."""
+    grid, K, D, C, Sn = engine.step_tables(params)
+    T, z2, Fm, Ac, As, b = engine.point_arrays([params])
+    crossings, x, v = _region_loop(0.0, 0.0, T[0], z2[0], Fm[0], Ac[0], As[0], b[0], grid, K, D, C, Sn, 160)
+    r = engine.run_batch([params], [0.0], [0.0], transient=100, periods=60)
+    assert crossings > 90 and r["redo"][0, 1] > 60  # crossings throughout
+    assert r["final"][0, 0] == x and r["final"][0, 1] == v
 
 
 def test_region_line_is_f_in_its_region():
@@ -205,3 +233,33 @@ def test_chunk_sizes_are_whole_vector_blocks():
             c = chunk_size(P, threads)
             assert c % 16 == 0 and 16 <= c <= CHUNK
             assert math.ceil(P / c) >= min(math.ceil(P / 16), 2 * threads) or c == CHUNK
+
+
+@pytest.mark.parametrize("params", [HEAVY.replace(Omega=0.5686), HEAVY.replace(Omega=0.4611), LIGHT.replace(Omega=1.2),
+                                    LIGHT.replace(Omega=1.0, b=0.3)])
+def test_node_extremes_agree_with_the_reference(params):
+    """The kernel's extremes (step nodes, located crossings, turning points of the split steps) against the
+    reference integrator's over the same recorded periods: within 1e-3 of the orbit size (a node misses a
+    turning point by ~(h X')^2/8; the reference samples its own steps) and the same impact state. Two of
+    these orbits turn 1e-3 above the kink without crossing it (heavy load)."""
+    r = engine.run_batch([params], [0.0], [0.0], transient=300, periods=20)
+    ref = gl.simulate(params, 300, 20, method="reference")
+    xmin, xmax, fmin, fmax = r["extremes"][0]
+    size = ref.x_max - ref.x_min
+    assert abs(xmin - ref.x_min) < 1e-3 * size and abs(xmax - ref.x_max) < 1e-3 * size
+    assert abs(fmin - ref.Fk_min) < 1e-3 * (ref.Fk_max - ref.Fk_min) + 1e-12
+    assert abs(fmax - ref.Fk_max) < 2e-3 * (ref.Fk_max - ref.Fk_min)
+    assert gl.analysis.impact_state(xmin, xmax, params.b) == gl.analysis.impact_state(ref.x_min, ref.x_max, params.b)
+    assert xmin <= r["poincare_X"][0].min() and xmax >= r["poincare_X"][0].max()  # the nodes include the strobes
+
+
+@pytest.mark.parametrize("params", [HEAVY.replace(Omega=0.5686), LIGHT.replace(Omega=1.2), LIGHT.replace(Omega=2.1),
+                                    LIGHT.replace(Omega=1.0, b=0.3, zeta=0.03, phi=0.7)])
+def test_tangent_kernel_steps_the_trajectory_of_the_sweep_kernel(params):
+    """Orbits, multipliers and exponents (kernels.tangent) and sweeps (kernels.sweep) integrate one map: the
+    tangent kernel's trajectory has the bits of the sweep kernel's (the same region step, region test and
+    trial step), so an orbit found by shooting is a fixed point of the map that sweeps and simulate iterate."""
+    r = engine.run_batch([params], [0.0], [0.0], transient=40, periods=20)
+    final, _M, status = engine.monodromy([params], [0.0], [0.0], periods=60)
+    assert status[0] == 0 and r["redo"][0, 1] > 20
+    assert final[0, 0] == r["final"][0, 0] and final[0, 1] == r["final"][0, 1]

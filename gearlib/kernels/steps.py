@@ -307,11 +307,15 @@ def _may_recross(x, xn, v, vn, h, b):
 
 @njit(cache=True, inline="always")
 def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tangent, ext, xpre=0.0, vpre=0.0,
-               have_pre=False):
+               dxpre=0.0, dvpre=0.0, have_pre=False):
     """One full step j of one point with located backlash crossings; ext = [xmin, xmax] updated in place
     with the interpolated extremes and crossing points inside the step; ext[2] = number of crossings.
-    ``xpre, vpre`` (with have_pre) is the plain RK4 result of the whole step, already computed by the
-    vectorised pass (not used with the tangent). The tangent (dx, dv) of every sub-step uses f' of the
+    ``xpre, vpre`` (and the tangent ``dxpre, dvpre``; with have_pre) is the trial step the kernels have
+    already computed: RK4 with f of the start's region at every stage (``_rk4_region``; the tangent with that
+    region's f'), whose cubic Hermite follows the smooth flow of that region up to the kink, so the crossing
+    located on it is good to O(h^4); a step whose cubic does not reach the kink returns it unchanged. Without
+    it (and after a crossing, for the rest of the step) the trial is ``_sub_rk4`` with f itself, which
+    straddles the kink: a crossing located on it is good to O(h^3). The tangent (dx, dv) of every sub-step uses f' of the
     region that sub-step lies in: the start's region, then after each crossing the region entered
     (``_region_entered``). f is continuous across |X| = b, so the tangent itself does not jump there (the
     saltation matrix is the identity; docs/model.md)."""
@@ -321,8 +325,8 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
     ext[2] = 0.0
     dfr = 0.0 if _region(x, v, b) == 0 else 1.0
     for it in range(MAX_CROSSINGS_PER_STEP):
-        if it == 0 and have_pre and not tangent:
-            xn, vn, dxn, dvn = xpre, vpre, dx, dv
+        if it == 0 and have_pre:
+            xn, vn, dxn, dvn = xpre, vpre, dxpre, dvpre
         else:
             xn, vn, dxn, dvn, _cb, _sb = _sub_rk4(x, v, dx, dv, ta, 1.0, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As,
                                                   b, tangent, dfr, ca, sa)
@@ -351,11 +355,12 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
         ta = tc
         dfr_new = 0.0 if _region_entered(x, v) == 0 else 1.0
         if tangent and v != 0.0:
-            # The crossing time comes from the Hermite cubic of a trial step across the kink, good to O(h^3)
-            # only (the third derivative of X jumps there), so the sub-step ends at x = +-b + O(h^3), not on
-            # the kink. The state does not mind (f is continuous), but the tangent switches f' here: move its
-            # switch to the state's own crossing, delta = (+-b - x)/v later (a first-order correction over
-            # |delta| = O(h^3), error O(h^6)), so the tangent keeps fourth order (docs/model.md).
+            # The crossing time comes from the Hermite cubic of the trial step, good to O(h^4) for the region's
+            # own trial and O(h^3) for a trial across the kink (the third derivative of X jumps there), so the
+            # sub-step ends at x = +-b + O(h^3..4), not on the kink. The state does not mind (f is continuous),
+            # but the tangent switches f' here: move its switch to the state's own crossing, delta = (+-b - x)/v
+            # later (a first-order correction over |delta|, error O(delta^2)), so the tangent keeps fourth
+            # order (docs/model.md).
             delta = ((b if x > 0.0 else -b) - x) / v
             kc = _fma(tc, _fma(tc, 2.0 * K[j, 0] - 4.0 * K[j, 1] + 2.0 * K[j, 2],
                                -3.0 * K[j, 0] + 4.0 * K[j, 1] - K[j, 2]), K[j, 0])

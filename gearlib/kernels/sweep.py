@@ -5,11 +5,9 @@ instruction), in parallel over chunks of points. Per step every point takes the 
 region its step starts in (``steps._rk4_region``: f = sl X + ol, one FMA instead of the clip; (sl, ol) and
 the region's ends are per-lane arrays kept by ``steps.region_line``) and the branch-free region test
 ``steps._leaves`` (can the step's cubic Hermite leave that region, i.e. reach |X| = b?). Only those steps
-go to the scalar path: redone from their start with f itself (``_clip_step``, the bits of
-``steps._rk4_stages``), the crossing located and the step split (``steps.step_point``), the lane's region
-updated. Inside its region f = sl X + ol has the bits of f, so a step that stays in its region has the
-bits of the plain step (unless an RK4 stage point strays over the kink while the cubic does not: 3 points
-of the six 1000-point paper diagrams, all chaotic, docs/engine.md). Every point is computed by the same
+go to the scalar path (``steps.step_point``): the vector pass's step is the trial step (the smooth flow of the
+start's region), the crossing is located on its cubic Hermite and the step is split there, and the lane's
+region is updated. Inside its region f = sl X + ol has the bits of f. Every point is computed by the same
 arithmetic whatever the chunking, vector width or thread count, so results are bit-identical.
 
 The vector pass is kept lean (docs/engine.md): 2 zeta D is one scalar per step when the chunk shares zeta;
@@ -28,7 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from .grid import CHUNK_LANES
-from .steps import DIVERGENCE_LIMIT, _f, _fma, _herm, _leaves, _rk4_core, _rk4_region, region_line, step_point
+from .steps import DIVERGENCE_LIMIT, _f, _fma, _herm, _leaves, _rk4_region, region_line, step_point
 
 
 #: Lanes per chunk are padded to a multiple of this (the vector loops, 8 points per iteration, then run
@@ -123,23 +121,6 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr,
     fmin[p] = min(fmin[p], min(fa, fb))
     fmax[p] = max(fmax[p], max(fa, fb))
     return cc
-
-
-@njit(cache=True, inline="always")
-def _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0):
-    """The step of point p from its start (xs, vs) with f itself at every stage (``steps._rk4_core``: the bits
-    of ``steps._rk4_stages``), for a step the vector pass flagged."""
-    du, hdu, c0s, cms, c1s, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1 = tb
-    T = Tl[p]
-    h = du * T
-    hh = hdu * T
-    hs = h * (1.0 / 6.0)
-    bb = bl[p]
-    c0, cm, c1, g0, gm, g1 = _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1,
-                                     C0, Cm, C1, S0, Sm, S1)
-    xn, vn, _k1, _f0, _x2, _x3, _x4 = _rk4_core(xs[p], vs[p], h, hh, hs, bb, -bb, c0, cm, c1, g0, gm, g1, K0, Km,
-                                                 K1)
-    return xn, vn
 
 
 @njit(cache=True, inline="always")
@@ -320,14 +301,13 @@ def run_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec,
                                 continue
                             h = du * Tl[p]
                             bb = bl[p]
-                            # the vector pass took f of the start's region (steps._rk4_region); redo the step with
-                            # f itself, as the crossing location expects
-                            xe, ve = _clip_step(p, xs, vs, Tl, bl, zl, fl, acl, asl, tb, zu, phi0)
+                            # the vector pass's step (f of the start's region: its smooth flow) is the trial step
+                            # whose cubic Hermite locates the crossing (steps.step_point)
                             ext[0] = np.inf
                             ext[1] = -np.inf
                             xn, vn, _d1, _d2 = step_point(xs[p], vs[p], 0.0, 0.0, h, j, u0, du,
                                                           K, D, C, Sn, zl[p], fl[p], acl[p], asl[p], bb, False, ext,
-                                                          xe, ve, True)
+                                                          x[p], v[p], 0.0, 0.0, True)
                             x[p] = xn
                             v[p] = vn
                             sl[p], ol[p], lr[p], hr[p] = region_line(xn, vn, bb)  # the region of the new state

@@ -16,28 +16,30 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .steps import DIVERGENCE_LIMIT, _may_cross, _region, _rk4_stages, _tangent_stages, step_point
-
-
-@njit(cache=True, inline="always")
-def _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb):
-    """Whole-step RK4 of eq. (17) (``_rk4_stages``, the same arithmetic as the sweep kernel) and of its
-    variational equation with the table coefficients and f' of the region of the step start (a step that
-    may leave that region is redone by ``step_point``)."""
-    K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
-    xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, h, bb, zz, fm, ac, as_, K0, Km, K1, D[j, 0], D[j, 1], D[j, 2],
-                                          C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
-    dfr = 0.0 if _region(x, v, bb) == 0 else 1.0
-    dxn, dvn = _tangent_stages(dx, dv, h, zz * D[j, 0], zz * D[j, 1], zz * D[j, 2], K0 * dfr, Km * dfr, K1 * dfr)
-    return xn, vn, dxn, dvn
+from .steps import DIVERGENCE_LIMIT, _fma, _leaves, _rk4_region, _tangent_stages, region_line, step_point
 
 
 @njit(cache=True, inline="always")
 def _tangent_step(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, ext):
-    """One step j of the trajectory and of one tangent vector (split at crossings where it may cross)."""
-    xn, vn, dxn, dvn = _rk4_tangent_plain(x, v, dx, dv, h, j, K, D, C, Sn, zz, fm, ac, as_, bb)
-    if _may_cross(x, xn, v, vn, h, bb):  # rare: locate the crossing and split the step
-        xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, True, ext)
+    """One step j of the trajectory and of one tangent vector, the trajectory stepped as the sweep kernel
+    steps it (bit for bit): RK4 with f of the start's region at every stage (``steps._rk4_region``, the
+    coefficients formed as ``sweep._coeffs`` forms them; h/2 = 0.5 h has the bits of (du/2) T), the tangent
+    with that region's f' (= sl), and the region test ``steps._leaves``; a step that may leave its region goes
+    to ``step_point`` with this step as the trial (the crossing located on its cubic, the step split)."""
+    sl, ol, lo_r, hi_r = region_line(x, v, bb)
+    hh = 0.5 * h
+    hs = h * (1.0 / 6.0)
+    K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
+    c0 = zz * D[j, 0]; cm = zz * D[j, 1]; c1 = zz * D[j, 2]
+    nas = -as_
+    g0 = _fma(ac, C[j, 0], _fma(nas, Sn[j, 0], fm))
+    gm = _fma(ac, C[j, 1], _fma(nas, Sn[j, 1], fm))
+    g1 = _fma(ac, C[j, 2], _fma(nas, Sn[j, 2], fm))
+    xn, vn = _rk4_region(x, v, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1)
+    dxn, dvn = _tangent_stages(dx, dv, h, c0, cm, c1, K0 * sl, Km * sl, K1 * sl)
+    if _leaves(x, xn, v, vn, hs + hs, lo_r, hi_r):  # rare: locate the crossing and split the step
+        xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, True, ext,
+                                      xn, vn, dxn, dvn, True)
     return xn, vn, dxn, dvn
 
 
