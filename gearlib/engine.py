@@ -405,24 +405,30 @@ def auto_transient(points, x0, v0, *, max_transient: int = TRANSIENT,
 
 # ----------------------------------------------------------------------------- Lyapunov exponent
 def lyapunov_many(points, x0, v0, *, transient: int = LLE_TRANSIENT, periods: int = LLE_PERIODS,
-                  steps_per_period: int = STEPS_PER_PERIOD) -> np.ndarray:
-    """lyapunov_many(points, x0, v0, *, transient=200, periods=600, steps_per_period=256) -> ndarray (P,)
+                  steps_per_period: int = STEPS_PER_PERIOD, final: bool = False):
+    """lyapunov_many(points, x0, v0, *, transient=200, periods=600, steps_per_period=256, final=False)
+    -> ndarray (P,), or (exponents (P,), final states (P, 2)) with ``final``
 
     Largest Lyapunov exponents (per unit tau) of many points from (x0[i], v0[i]) (grouped by shared
     coefficient tables and steps per period, ``step_groups``, in parallel; ``kernels.lyapunov_points``).
-    NaN where the trajectory diverges."""
+    NaN where the trajectory diverges. ``final``: also the states after the transient + periods, the bits
+    ``run_batch`` gives (the tangent kernel steps the sweep kernel's trajectory), so a caller that goes on
+    from there need not integrate the trajectory again."""
     P = len(points)
     out = np.full(P, np.nan)
+    fin = np.full((P, 2), np.nan)
     x0, v0 = initial_states(x0, v0, P)
     for pts, idx, S in step_groups(points, steps_per_period):
         grid, K, D, C, Sn = step_tables(_template(pts), S)
         T, z2, Fm, Ac, As, b = point_arrays(pts)
         lle = np.empty(idx.size)
         st = np.empty(idx.size, np.int64)
+        f = np.empty((idx.size, 2))
         _k.lyapunov_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), T, z2, Fm, Ac, As, b,
-                           grid, K, D, C, Sn, transient, periods, lle, st)
+                           grid, K, D, C, Sn, transient, periods, lle, st, f)
         out[idx] = lle
-    return out
+        fin[idx] = f
+    return (out, fin) if final else out
 
 
 def largest_lyapunov(params: Params, x0: float = 0.0, v0: float = 0.0, transient: int = LLE_TRANSIENT,

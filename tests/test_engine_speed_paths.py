@@ -263,3 +263,15 @@ def test_tangent_kernel_steps_the_trajectory_of_the_sweep_kernel(params):
     final, _M, status = engine.monodromy([params], [0.0], [0.0], periods=60)
     assert status[0] == 0 and r["redo"][0, 1] > 20
     assert final[0, 0] == r["final"][0, 0] and final[0, 1] == r["final"][0, 1]
+
+
+def test_lyapunov_final_state_is_the_sweep_kernels():
+    """engine.lyapunov_many(final=True): the state after the exponent's periods has the bits run_batch gives,
+    on chaotic points too (where any other arithmetic would show at once), so the scorecard's consecutive
+    exponent blocks go on from it without integrating the trajectory again."""
+    pts = Points.of(LIGHT, Omega=np.array([0.5686, 1.2, 1.83, 2.1]))
+    lle, fin = engine.lyapunov_many(pts, 0.0, 0.0, transient=30, periods=50, final=True)
+    r = engine.run_batch(pts, 0.0, 0.0, transient=79, periods=1)
+    assert np.isfinite(lle).all() and r["redo"][:, 1].sum() > 100
+    np.testing.assert_array_equal(fin, r["final"])
+    np.testing.assert_array_equal(lle, engine.lyapunov_many(pts, 0.0, 0.0, transient=30, periods=50))

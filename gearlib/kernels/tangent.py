@@ -44,10 +44,11 @@ def _tangent_step(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, 
 
 
 @njit(cache=True, parallel=True)
-def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec, out_lle, out_status):
+def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec, out_lle, out_status, out_final):
     """Largest Lyapunov exponent (per unit tau) of each point by Benettin's method (Benettin et al. 1980):
     the tangent vector is integrated with the trajectory and renormalised once per mesh period;
-    lle = sum(log norms over the n_rec recorded periods) / (n_rec T)."""
+    lle = sum(log norms over the n_rec recorded periods) / (n_rec T). out_final (P, 2): the state after
+    the n_trans + n_rec periods (the bits of the sweep kernel's; NaN if diverged)."""
     P = X0.size
     S = grid.size - 1
     for p in prange(P):
@@ -73,6 +74,8 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_
             dv /= nrm
         out_status[p] = status
         out_lle[p] = acc / (n_rec * T[p]) if status == 0 else np.nan
+        out_final[p, 0] = x if status == 0 else np.nan
+        out_final[p, 1] = v if status == 0 else np.nan
 
 
 @njit(cache=True, parallel=True)

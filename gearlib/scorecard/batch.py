@@ -221,12 +221,10 @@ class Batch:
             sub = pts.take(sel)
             x, v = final[idx[sel], 0].copy(), final[idx[sel], 1].copy()
             blocks = np.empty((B, sel.size))
-            for j in range(B):
-                blocks[j] = lyapunov_many(sub, x, v, transient=LLE_ALIGN, periods=per, steps_per_period=S)
-                if j < B - 1:
-                    r = run_batch(sub, x, v, transient=LLE_ALIGN + per - 1, periods=1, steps_per_period=S,
-                                  warn=False)   # an advance of the state, not a transient
-                    x, v = r["final"][:, 0].copy(), r["final"][:, 1].copy()
+            for j in range(B):  # consecutive blocks: each goes on from the state the previous one ended in
+                blocks[j], fin = lyapunov_many(sub, x, v, transient=LLE_ALIGN, periods=per, steps_per_period=S,
+                                               final=True)
+                x, v = fin[:, 0].copy(), fin[:, 1].copy()
             ok = np.all(np.isfinite(blocks), axis=0)
             lle[idx[sel]] = np.where(ok, blocks.mean(axis=0), np.nan)
             err[idx[sel]] = np.where(ok, blocks.std(axis=0, ddof=1) / math.sqrt(B), np.nan)
