@@ -21,6 +21,7 @@ Jacobian is -2 zeta D), so a complex pair stays inside the unit circle and only 
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,9 @@ EVENT_KINDS = ("period-doubling", "fold", "neimark-sacker")
 #: Relative forward-difference step of dP^n/dlambda (times max(1, |lambda|)).
 FD_STEP = 1e-7
 MAX_CORRECTOR = 8
+#: Largest turn of the unit tangent in one continuation step (30 degrees; cosine): a larger one halves the step
+#: (a step-angle control, as in the steplength adaptations of Allgower & Georg 1990, Ch. 6).
+MAX_TURN_COS = math.cos(math.radians(30.0))
 #: Largest corrector step (Euclidean, in (X, X', mu)).
 MAX_CORRECTOR_STEP = 0.5
 
@@ -191,7 +195,9 @@ def continue_branch(params: Params, name: str, start: float, stop: float, period
     (``orbits.find_orbit`` from (x0, v0), or from simulation when both are None) by pseudo-arclength
     continuation towards ``stop``, with steps (arclength in (X, X', lambda/range)) of at most 1/n, the first
     ``ds0`` (small next to a bifurcation point, where another branch is near), halved when the corrector
-    fails or lands farther than half a step from its predictor, grown by 1.5 after each accepted step.
+    fails, lands farther than half a step from its predictor or turns the tangent by more than 30 degrees
+    (MAX_TURN_COS: turning points are passed in small steps, and no nearby branch is jumped to across one),
+    grown by 1.5 after each accepted step.
     Ends at ``stop``, when the branch turns back beyond ``start``, leaves the allowed range of the
     parameter, after ``max_points`` solutions, ``beyond`` solutions past the first event (``Branch.events``;
     None: no such limit), or when the corrector fails at the smallest step; ``Branch.message`` says which. No orbit at ``start``: an empty branch whose
@@ -252,6 +258,12 @@ def continue_branch(params: Params, name: str, start: float, stop: float, period
                 break
             continue
         tn = tangents(Mn, Dn, t[None])[0]
+        if t @ tn < MAX_TURN_COS and ds > ds_min:
+            # the tangent turned by more than MAX_TURN in one step: a turning point, or the corrector has
+            # landed on a nearby branch (two branches of orbits can lie within half a step in the state
+            # space); retry smaller, so turns are passed in small steps and no branch is jumped to across one
+            ds = max(0.5 * ds, ds_min)
+            continue
         ys.append(Yn[0])
         Ms.append(Mn[0])
         ts.append(tn)

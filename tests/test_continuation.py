@@ -83,6 +83,22 @@ def test_follow_locates_on_the_orbits_of_its_own_steps_per_period():
     assert fixed < 1e-9 and mono < 1e-6, miss                 # measured 1e-12 and 0.0: the same map
 
 
+def test_branches_are_not_jumped_across_a_turn():
+    """b decreasing from 1.2 at light load (Sec. 3.4): after the jump at the fold b = 0.6288 the P8 branch ends
+    at b = 0.6118 on the P4 it doubled (a reverse period doubling: the branch turns at that vertex), the P4
+    doubles again at 0.6057 and that P8 folds into chaos at 0.6055. Without the step-angle control
+    (continuation.MAX_TURN_COS) a step of 0.011 in b went from the first P8 at 0.6169 straight to the second
+    one at 0.6055, within half a step of its predictor, and the P4 between them was never seen."""
+    path = follow(BASE, "b", 1.2, 0.05)
+    got = [(bf.kind, bf.reverse, bf.period_after) for bf in path.bifurcations]
+    assert got[:4] == [("fold", False, 8), ("period-doubling", True, 4), ("period-doubling", False, 8),
+                       ("fold", False, 0)], got
+    vals = [bf.value for bf in path.bifurcations[:4]]
+    np.testing.assert_allclose(vals, [0.6288, 0.6118, 0.6057, 0.6055], atol=1e-4)
+    for br in path.branches:  # every accepted step turns the tangent by less than the limit
+        assert np.all(np.sum(br.tangents[1:] * br.tangents[:-1], axis=1) >= continuation.MAX_TURN_COS - 1e-12)
+
+
 def test_test_functions_vanish_at_the_crossings():
     tf = continuation.test_functions(np.array([np.diag([-1.0, 0.5]), np.diag([1.0, 0.3]), [[0.0, -0.5], [0.5, 0.0]]]))
     assert tf["period-doubling"][0] == pytest.approx(0, abs=1e-15) and tf["fold"][1] == pytest.approx(0, abs=1e-15)
