@@ -589,6 +589,10 @@ def _dask_loop(client, todo, func, args_of, keep, carry, sequential, state, stop
                 time.sleep(POLL_S)
                 continue
             for f in ready:
+                if f.status in ("lost", "pending"):
+                    # done a moment ago, then the worker holding its result died: Dask recomputes it elsewhere
+                    # (a lost future is not done again until then), so it stays in flight
+                    continue
                 k = inflight.pop(f)
                 if f.status != "finished":
                     exc = f.exception() if f.status == "error" else None

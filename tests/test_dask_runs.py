@@ -100,3 +100,45 @@ def test_worker_killed_mid_run_and_store_from_workers(client, reference, tmp_pat
     assert r2.chunks_resumed == 27 and sorted(r2.chunk_seconds) == [0, 13, 29]
     np.testing.assert_array_equal(r2.data["poincare_V"], reference.poincare_V.values)
     client.wait_for_workers(2, timeout=60)  # the nanny restarted the killed worker
+
+
+class _FlakyFuture:
+    """A chunk's future that reports done, then "lost" at the first status check (its worker died right after
+    the chunk finished: Dask recomputes it), then "finished"."""
+
+    def __init__(self, k):
+        self.k, self.checks = k, 0
+
+    def done(self):
+        return True
+
+    @property
+    def status(self):
+        self.checks += 1
+        return "lost" if self.checks == 1 else "finished"
+
+    def result(self):
+        return {"data": self.k, "seconds": 0.0, "written": False, "carry": None}
+
+    def release(self):
+        pass
+
+
+class _FlakyClient:
+    def submit(self, *args, key=None, pure=False):
+        return _FlakyFuture(int(key.rsplit("-", 1)[1]))
+
+    def cancel(self, futures):
+        pass
+
+
+def test_a_chunk_lost_after_it_finished_is_waited_for_not_failed():
+    """The race of a worker killed between a chunk's completion and its collection: the future was done when
+    the loop looked, "lost" when it read the status. It is recomputed by Dask, so the run waits for it (CI
+    once failed test_worker_killed_mid_run_and_store_from_workers with "chunk 2 failed ... lost")."""
+    kept = []
+    stop = type("Stop", (), {"is_set": lambda self: False, "signum": None})()
+    out = executor._dask_loop(_FlakyClient(), list(range(5)), None, lambda k, s: (None, s, {}),
+                              lambda k, data, seconds, written: kept.append(data), None, False, None, stop, None, 2,
+                              False)
+    assert out is None and sorted(kept) == [0, 1, 2, 3, 4]
