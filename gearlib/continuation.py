@@ -259,7 +259,7 @@ def continue_branch(params: Params, name: str, start: float, stop: float, period
             continue
         tn = tangents(Mn, Dn, t[None])[0]
         if t @ tn < MAX_TURN_COS and ds > ds_min:
-            # the tangent turned by more than MAX_TURN in one step: a turning point, or the corrector has
+            # the tangent turned by more than 30 degrees (MAX_TURN_COS) in one step: a turning point, or the corrector has
             # landed on a nearby branch (two branches of orbits can lie within half a step in the state
             # space); retry smaller, so turns are passed in small steps and no branch is jumped to across one
             ds = max(0.5 * ds, ds_min)

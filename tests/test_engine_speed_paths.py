@@ -91,9 +91,8 @@ def _count_old_new(x, v, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_rec
         for j in range(S):
             du = grid[j + 1] - grid[j]
             h = du * T
-            xn, vn, _k1, _x2, _x3, _x4 = steps._rk4_stages(x, v, h, b, z2, Fm, Ac, As, K[j, 0], K[j, 1], K[j, 2],
-                                                           D[j, 0], D[j, 1], D[j, 2], C[j, 0], C[j, 1], C[j, 2],
-                                                           Sn[j, 0], Sn[j, 1], Sn[j, 2])
+            xn, vn = steps._rk4_stages(x, v, h, b, z2, Fm, Ac, As, K[j, 0], K[j, 1], K[j, 2], D[j, 0], D[j, 1],
+                                       D[j, 2], C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
             if per >= n_trans:
                 s, _e1, _e2 = steps._first_crossing(x, xn, h * v, h * vn, b, 1e-9)
                 real += not (s < 0.0 or s >= 1.0 - 1e-12)

@@ -134,8 +134,7 @@ def _sub_rk4(x, v, dx, dv, ta, tb, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b,
         cb, sb = C[j, 2], Sn[j, 2]
     else:
         cb, sb = _rot(C[j, 0], Sn[j, 0], w * tb)
-    xn, vn, a1, x2, x3, x4 = _rk4_stages(x, v, hs, b, z2, Fm, Ac, As, Ka, Km, Kb, Da, Dm, Db,
-                                          ca, cm, cb, sa, sm, sb)
+    xn, vn = _rk4_stages(x, v, hs, b, z2, Fm, Ac, As, Ka, Km, Kb, Da, Dm, Db, ca, cm, cb, sa, sm, sb)
     if tangent:
         dxn, dvn = _tangent_stages(dx, dv, hs, z2 * Da, z2 * Dm, z2 * Db, Ka * dfr, Km * dfr, Kb * dfr)
         return xn, vn, dxn, dvn, cb, sb
@@ -265,7 +264,8 @@ def _turns_near_kink(xn, vv, vn, h, bb):
 
 @njit(cache=True, inline="always")
 def _may_cross(xx, xn, vv, vn, h, bb):
-    """True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
+    """The crossing bound of gearlib 0.1 (no kernel uses it since 0.3: ``_leaves`` replaced it; kept as the
+    reference that tests/test_engine_speed_paths.py measures the hull test against). True if the step may cross |X| = b: the ends lie in different regions of f, or X' changes sign
     (a turning point) within a conservative distance 2 h (|v0| + |v1|) of +-b (the cubic Hermite
     interpolant cannot move further than that from its end)."""
     return ((xx > bb) != (xn > bb)) or ((xx < -bb) != (xn < -bb)) or _turns_near_kink(xn, vv, vn, h, bb)
@@ -375,16 +375,14 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
 def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
     """Classical RK4 step of eq. (17), X'' = Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X),
     with the coefficients K, D and cos, sin of the forcing phase at the step's start (0), midpoint (m) and
-    end (1); ac = Fa Omega^2 cos(phi), as_ = Fa Omega^2 sin(phi), zz = 2 zeta. Returns (X, X') at the end,
-    the first stage's acceleration k1 and the stage positions x2, x3, x4 (for the variational equation).
+    end (1); ac = Fa Omega^2 cos(phi), as_ = Fa Omega^2 sin(phi), zz = 2 zeta. Returns (X, X') at the end.
     Written with explicit fused multiply-adds (``_fma``): fewer roundings and about 1.6x the throughput of
     separate multiplies and adds."""
     g0 = _fma(ac, C0, _fma(-as_, S0, fm))
     gm = _fma(ac, Cm, _fma(-as_, Sm, fm))
     g1 = _fma(ac, C1, _fma(-as_, S1, fm))
-    xn, vn, k1, _f0, x2, x3, x4 = _rk4_core(xx, vv, h, 0.5 * h, h * (1.0 / 6.0), bb, -bb, zz * D0, zz * Dm,
-                                             zz * D1, g0, gm, g1, K0, Km, K1)
-    return xn, vn, k1, x2, x3, x4
+    return _rk4_core(xx, vv, h, 0.5 * h, h * (1.0 / 6.0), bb, -bb, zz * D0, zz * Dm, zz * D1, g0, gm, g1, K0, Km,
+                     K1)
 
 
 @njit(cache=True, inline="always")
@@ -393,7 +391,7 @@ def _rk4_region(xx, vv, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     (sl, ol) = (1, -b) above +b, (1, b) below -b, (0, 0) in the dead zone (``region_line``). Inside its
     region this is bit for bit ``_f`` (fma(1, x, -b) = x - b, fma(0, x, 0) = +0 = x - x), so a step whose
     cubic stays in the region of its start (``_leaves`` false) gets the bits of ``_rk4_core`` unless a
-    stage point strays over the kink; the steps ``_leaves`` flags are redone with ``_rk4_core``.
+    stage point strays over the kink; a step ``_leaves`` flags is this step's trial for ``step_point``.
     Returns (X, X')."""
     k1 = _fma(-K0, _fma(sl, xx, ol), _fma(-c0, vv, g0))
     x2 = _fma(hh, vv, xx)
@@ -441,8 +439,8 @@ def _leaves(xx, xn, vv, vn, h3, lo_r, hi_r):
 def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     """The RK4 arithmetic of ``_rk4_stages`` (which calls it) with its per-point and per-step factors
     supplied: hh = h/2, hs = h/6, nb = -b, c = 2 zeta D and g = Fm + Fa Omega^2 cos(.) at the step's start, midpoint and end
-    (bit for bit the same operations, so the sweep kernel can hoist them out of its inner loop).
-    Returns (X, X', k1, f(X) at the start, the stage positions x2, x3, x4)."""
+    (bit for bit the same operations, with the factors formed once by the caller).
+    Returns (X, X')."""
     f0 = xx - max(nb, min(xx, bb))
     k1 = _fma(-K0, f0, _fma(-c0, vv, g0))
     x2 = _fma(hh, vv, xx)
@@ -454,5 +452,4 @@ def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     x4 = _fma(h, v3, xx)
     v4 = _fma(h, k3, vv)
     k4 = _fma(-K1, x4 - max(nb, min(x4, bb)), _fma(-c1, v4, g1))
-    return (_fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv), k1, f0,
-            x2, x3, x4)
+    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv)
