@@ -386,6 +386,35 @@ def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, 
 
 
 @njit(cache=True, inline="always")
+def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
+    """2 zeta D and the forcing g = Fm + Fa Omega^2 cos(. + phi) at the step's start, midpoint and end for point
+    p of the per-point arrays 2 zeta, Fm, Ac, As (same bits as ``_rk4_stages``): the one rule of both kernels.
+    ``zu``: the chunk shares zeta, 2 zeta D given per step (c0s, cms, c1s); ``phi0``: every point has phi = 0,
+    the sin term left out (the same bits, fma(-0, S, Fm) = Fm)."""
+    if zu:
+        c0 = c0s
+        cm = cms
+        c1 = c1s
+    else:
+        zz = zl[p]
+        c0 = zz * D0
+        cm = zz * Dm
+        c1 = zz * D1
+    fm = fl[p]
+    ac = acl[p]
+    if phi0:
+        g0 = _fma(ac, C0, fm)
+        gm = _fma(ac, Cm, fm)
+        g1 = _fma(ac, C1, fm)
+    else:
+        nas = -asl[p]
+        g0 = _fma(ac, C0, _fma(nas, S0, fm))
+        gm = _fma(ac, Cm, _fma(nas, Sm, fm))
+        g1 = _fma(ac, C1, _fma(nas, S1, fm))
+    return c0, cm, c1, g0, gm, g1
+
+
+@njit(cache=True, inline="always")
 def _rk4_region(xx, vv, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1):
     """``_rk4_core`` with f(X) of one region of eq. (16) at every stage: f = sl X + ol (one FMA) with
     (sl, ol) = (1, -b) above +b, (1, b) below -b, (0, 0) in the dead zone (``region_line``). Inside its

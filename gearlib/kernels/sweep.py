@@ -26,39 +26,12 @@ import numpy as np
 from numba import njit, prange
 
 from .grid import CHUNK_LANES
-from .steps import DIVERGENCE_LIMIT, _f, _fma, _herm, _leaves, _rk4_region, region_line, step_point
+from .steps import DIVERGENCE_LIMIT, _coeffs, _f, _fma, _herm, _leaves, _rk4_region, region_line, step_point
 
 
 #: Lanes per chunk are padded to a multiple of this (the vector loops, 8 points per iteration, then run
 #: whole: no scalar remainder).
 LANES = CHUNK_LANES
-
-
-@njit(cache=True, inline="always")
-def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
-    """2 zeta D and the forcing at the step's start, midpoint and end for point p (same bits as
-    ``steps._rk4_stages``)."""
-    if zu:
-        c0 = c0s
-        cm = cms
-        c1 = c1s
-    else:
-        zz = zl[p]
-        c0 = zz * D0
-        cm = zz * Dm
-        c1 = zz * D1
-    fm = fl[p]
-    ac = acl[p]
-    if phi0:
-        g0 = _fma(ac, C0, fm)
-        gm = _fma(ac, Cm, fm)
-        g1 = _fma(ac, C1, fm)
-    else:
-        nas = -asl[p]
-        g0 = _fma(ac, C0, _fma(nas, S0, fm))
-        gm = _fma(ac, Cm, _fma(nas, Sm, fm))
-        g1 = _fma(ac, C1, _fma(nas, S1, fm))
-    return c0, cm, c1, g0, gm, g1
 
 
 @njit(cache=True, inline="always")

@@ -16,30 +16,27 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .steps import DIVERGENCE_LIMIT, _fma, _leaves, _rk4_region, _tangent_stages, region_line, step_point
+from .steps import DIVERGENCE_LIMIT, _coeffs, _leaves, _rk4_region, _tangent_stages, region_line, step_point
 
 
 @njit(cache=True, inline="always")
-def _tangent_step(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, ext):
-    """One step j of the trajectory and of one tangent vector, the trajectory stepped as the sweep kernel
-    steps it (bit for bit): RK4 with f of the start's region at every stage (``steps._rk4_region``, the
-    coefficients formed as ``sweep._coeffs`` forms them; h/2 = 0.5 h has the bits of (du/2) T), the tangent
-    with that region's f' (= sl), and the region test ``steps._leaves``; a step that may leave its region goes
-    to ``step_point`` with this step as the trial (the crossing located on its cubic, the step split)."""
+def _tangent_step(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, p, z2, Fm, Ac, As, bb, ext):
+    """One step j of the trajectory of point p and of one tangent vector, the trajectory stepped as the sweep
+    kernel steps it (bit for bit): RK4 with f of the start's region at every stage (``steps._rk4_region``, the
+    coefficients of ``steps._coeffs``; h/2 = 0.5 h has the bits of (du/2) T), the tangent with that region's
+    f' (= sl), and the region test ``steps._leaves``; a step that may leave its region goes to ``step_point``
+    with this step as the trial (the crossing located on its cubic, the step split)."""
     sl, ol, lo_r, hi_r = region_line(x, v, bb)
     hh = 0.5 * h
     hs = h * (1.0 / 6.0)
     K0 = K[j, 0]; Km = K[j, 1]; K1 = K[j, 2]
-    c0 = zz * D[j, 0]; cm = zz * D[j, 1]; c1 = zz * D[j, 2]
-    nas = -as_
-    g0 = _fma(ac, C[j, 0], _fma(nas, Sn[j, 0], fm))
-    gm = _fma(ac, C[j, 1], _fma(nas, Sn[j, 1], fm))
-    g1 = _fma(ac, C[j, 2], _fma(nas, Sn[j, 2], fm))
+    c0, cm, c1, g0, gm, g1 = _coeffs(p, z2, Fm, Ac, As, False, False, 0.0, 0.0, 0.0, D[j, 0], D[j, 1], D[j, 2],
+                                     C[j, 0], C[j, 1], C[j, 2], Sn[j, 0], Sn[j, 1], Sn[j, 2])
     xn, vn = _rk4_region(x, v, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1)
     dxn, dvn = _tangent_stages(dx, dv, h, c0, cm, c1, K0 * sl, Km * sl, K1 * sl)
     if _leaves(x, xn, v, vn, hs + hs, lo_r, hi_r):  # rare: locate the crossing and split the step
-        xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, zz, fm, ac, as_, bb, True, ext,
-                                      xn, vn, dxn, dvn, True)
+        xn, vn, dxn, dvn = step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2[p], Fm[p], Ac[p], As[p], bb, True,
+                                      ext, xn, vn, dxn, dvn, True)
     return xn, vn, dxn, dvn
 
 
@@ -62,8 +59,8 @@ def lyapunov_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_trans, n_
         for per in range(n_trans + n_rec):
             for j in range(S):
                 du = grid[j + 1] - grid[j]
-                x, v, dx, dv = _tangent_step(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
-                                             Ac[p], As[p], b[p], ext)
+                x, v, dx, dv = _tangent_step(x, v, dx, dv, du * T[p], j, grid[j], du, K, D, C, Sn, p, z2, Fm, Ac,
+                                             As, b[p], ext)
             nrm = math.sqrt(dx * dx + dv * dv)
             if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT) or not (nrm > 0.0 and nrm < 1e300):
                 status = 1
@@ -100,10 +97,10 @@ def monodromy_points(X0, V0, T, z2, Fm, Ac, As, b, grid, K, D, C, Sn, n_periods,
             for j in range(S):
                 du = grid[j + 1] - grid[j]
                 h = du * T[p]
-                xn, vn, a11, a21 = _tangent_step(x, v, a11, a21, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
-                                                 Ac[p], As[p], b[p], ext)
-                xn, vn, a12, a22 = _tangent_step(x, v, a12, a22, h, j, grid[j], du, K, D, C, Sn, z2[p], Fm[p],
-                                                 Ac[p], As[p], b[p], ext)
+                xn, vn, a11, a21 = _tangent_step(x, v, a11, a21, h, j, grid[j], du, K, D, C, Sn, p, z2, Fm, Ac,
+                                                 As, b[p], ext)
+                xn, vn, a12, a22 = _tangent_step(x, v, a12, a22, h, j, grid[j], du, K, D, C, Sn, p, z2, Fm, Ac,
+                                                 As, b[p], ext)
                 x = xn
                 v = vn
             if not (abs(x) < DIVERGENCE_LIMIT and abs(v) < DIVERGENCE_LIMIT):
