@@ -72,13 +72,28 @@ def _labels_equal(a, b):
     return int(np.sum((la.label.values == lb.label.values) & (la.impact.values == lb.impact.values)))
 
 
+def host() -> dict:
+    """host() -> {"cpu": LLVM's name of this CPU, "vector_bits": 512 when the kernels may use AVX-512 registers
+    (NUMBA_CPU_FEATURES without -prefer-256-bit, Makefile), 256 with AVX2, else 128}: the numbers of ``run``
+    depend on it (docs/engine.md §8: the same kernel runs 4 lanes per instruction on an AVX2 host)."""
+    import os
+
+    import llvmlite.binding as ll
+
+    feats = os.environ.get("NUMBA_CPU_FEATURES") or ll.get_host_cpu_features().flatten()
+    f = set(feats.split(","))
+    bits = 512 if "+avx512f" in f and "-prefer-256-bit" in f else 256 if "+avx2" in f or "+avx512f" in f else 128
+    return {"cpu": ll.get_host_cpu_name(), "vector_bits": bits}
+
+
 def run(quick: bool = False, explore: bool = True, maps: bool = True, runs: bool = True) -> dict:
     """run(quick=False, explore=True, maps=True, runs=True) -> dict of measurements (module docstring)."""
     reps = 3 if quick else 7
     omegas = BENCH_OMEGAS[:2] if quick else BENCH_OMEGAS
     light, heavy = paper_params("light"), paper_params("heavy")
     values = np.linspace(*SWEEP_RANGE, SWEEP_POINTS)
-    out = {"threads": _k.numba_threads(), "quick": bool(quick), "repetitions": reps, "sweep_points": SWEEP_POINTS}
+    out = {"threads": _k.numba_threads(), "quick": bool(quick), "repetitions": reps, "sweep_points": SWEEP_POINTS,
+           **host()}
     # warm-up: load / compile the kernels before any timing (short transients: no warning wanted)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
@@ -172,7 +187,8 @@ def run(quick: bool = False, explore: bool = True, maps: bool = True, runs: bool
 def format_report(r: dict) -> str:
     """Human-readable summary of ``run()``."""
     lines = [
-        f"threads: {r['threads']}{'  (quick)' if r['quick'] else ''}, {r['repetitions']} repetitions",
+        f"threads: {r['threads']}{'  (quick)' if r['quick'] else ''}, {r['repetitions']} repetitions; "
+        f"cpu {r.get('cpu', '?')}, {r.get('vector_bits', '?')}-bit vectors",
         f"(a) solve_ivp RK45 rtol 1e-6: {r['solve_ivp_s_per_traj_period'] * 1e3:.3f} ms per trajectory-period, "
         f"Poincare error {r['solve_ivp_error']:.2e}; uniform RK4 error {r['plain_rk4_error']:.2e}; fast error "
         f"{r['fast_error']:.2e} (relative to orbit size)",
@@ -219,10 +235,12 @@ sys.stdout.write(kernels.run_points.inspect_asm(kernels.run_points.signatures[0]
 
 
 def _vector_loops(asm: str, max_len: int = 200):
-    """Innermost loops of an x86 asm listing that use zmm registers: per loop the instruction counts."""
+    """Innermost loops of an x86 asm listing that use the widest vector registers of the listing (zmm on
+    AVX-512 hosts, ymm on AVX2 ones): per loop the instruction counts and the doubles per register."""
     import collections
     import re
 
+    reg = "zmm" if "zmm" in asm else "ymm"
     labels, ins = {}, []
     for line in asm.splitlines():
         s = line.strip()
@@ -240,23 +258,27 @@ def _vector_loops(asm: str, max_len: int = 200):
         if tgt not in labels or labels[tgt] >= k:
             continue
         body = [x for tt, x in ins[labels[tgt]:k + 1] if tt == "I"]
-        if len(body) > max_len or sum("zmm" in x for x in body) < 30:
+        if len(body) > max_len or sum(reg in x for x in body) < 30:
             continue
         ops = collections.Counter(x.split()[0] for x in body)
-        vec = [x for x in body if "zmm" in x or x.split()[0].startswith("k")]
+        vec = [x for x in body if reg in x or (reg == "zmm" and x.split()[0].startswith("k"))]
         flops = sum(2 if re.match(r"vf(n)?m(add|sub)\d*pd", x.split()[0]) else
                     1 if re.match(r"v(add|sub|mul|div)pd", x.split()[0]) else 0 for x in vec)
-        out.append({"label": tgt, "instructions": len(body), "vector_instructions": len(vec),
-                    "flops_per_lane": flops, "ops": dict(ops.most_common())})
+        out.append({"label": tgt, "register": reg, "lanes": 8 if reg == "zmm" else 4, "instructions": len(body),
+                    "vector_instructions": len(vec), "flops_per_lane": flops,
+                    "masked_stores": sum(x.split()[0] in ("vmaskmovpd", "vmaskmovps") for x in body),
+                    "ops": dict(ops.most_common())})
     return out
 
 
 def kernel_loops() -> list:
     """kernel_loops() -> list of dicts: the vectorised inner loops of ``kernels.run_points`` as compiled on
     this machine (a fresh compile in a temporary numba cache, with this process's NUMBA_CPU_FEATURES):
-    instructions per iteration (8 point-steps), of them vector (zmm / mask) instructions, and the
-    floating-point operations per lane (FMA 2, add / sub / mul / div 1; min, max, abs, compares 0). The
-    source of FLOPS_PER_POINT_STEP and of the counts in docs/engine.md. Takes a minute (compilation)."""
+    instructions per iteration (``lanes`` point-steps: 8 on zmm registers, AVX-512; 4 on ymm, AVX2), of
+    them vector (``register`` / mask) instructions, the AVX2 masked stores (VMASKMOVPD, microcoded on AMD
+    Zen) and the floating-point operations per lane (FMA 2, add / sub / mul / div 1; min, max, abs,
+    compares 0). The source of FLOPS_PER_POINT_STEP and of the counts in docs/engine.md. Takes a minute
+    (compilation)."""
     import os
     import subprocess
     import sys

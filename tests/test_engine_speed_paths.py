@@ -274,3 +274,54 @@ def test_lyapunov_final_state_is_the_sweep_kernels():
     assert np.isfinite(lle).all() and r["redo"][:, 1].sum() > 100
     np.testing.assert_array_equal(fin, r["final"])
     np.testing.assert_array_equal(lle, engine.lyapunov_many(pts, 0.0, 0.0, transient=30, periods=50))
+
+
+@njit(cache=False)
+def _acc_min(acc, x):
+    for p in range(acc.size):
+        acc[p] = min(acc[p], x[p])
+
+
+@njit(cache=False)
+def _acc_minnum(acc, x):
+    for p in range(acc.size):
+        acc[p] = steps._minnum(acc[p], x[p])
+
+
+@njit(cache=False)
+def _acc_maxnum(acc, x):
+    for p in range(acc.size):
+        acc[p] = steps._maxnum(acc[p], x[p])
+
+
+def _masked_stores(asm):
+    """Vector stores under a mask in an x86 listing: AVX2 VMASKMOVPD, AVX-512 vmovupd ... {%k}."""
+    def masked_store(ln):
+        ln = ln.strip()
+        if ln.startswith("vmaskmov"):  # store form: the memory operand last
+            return ln.rstrip().endswith(")")
+        return ln.startswith("vmov") and "{%k" in ln and ln.split("{")[0].strip().endswith(")")
+    return sum(masked_store(ln) for ln in asm.splitlines())
+
+
+def test_running_extremes_keep_plain_vector_stores():
+    """The sweep kernel's running extremes use steps._minnum / _maxnum: the same numbers as min / max, and a
+    plain vector store. acc[p] = min(acc[p], x) is a select of the loaded value, which LLVM turns into a
+    masked store (on AMD Zen 3 VMASKMOVPD made the recorded periods twice as expensive as the transient
+    ones, docs/engine.md §2)."""
+    rng = np.random.default_rng(5)
+    x = np.concatenate([rng.normal(size=1021), [np.inf, -np.inf, 1e300]])
+    acc0 = np.concatenate([rng.normal(size=1021), [1.0, 2.0, np.inf]])
+    a, b = acc0.copy(), acc0.copy()
+    _acc_min(a, x)
+    _acc_minnum(b, x)
+    assert a.tobytes() == b.tobytes()
+    c = acc0.copy()
+    _acc_maxnum(c, x)
+    assert c.tobytes() == np.maximum(acc0, x).tobytes()
+    asm = _acc_minnum.inspect_asm(_acc_minnum.signatures[0])
+    if not any(r in asm for r in ("ymm", "zmm")):
+        pytest.skip("the loop is not vectorised with 256- or 512-bit registers on this host")
+    assert "vminpd" in asm and _masked_stores(asm) == 0
+    # the reason for the intrinsic (a compiler fact; if this fails, min would do and _minnum can go)
+    assert _masked_stores(_acc_min.inspect_asm(_acc_min.signatures[0])) > 0

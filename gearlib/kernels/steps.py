@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+from llvmlite import ir as _llir
 from numba import njit
 from numba.core import types as _nbtypes
 from numba.extending import intrinsic
@@ -44,6 +45,31 @@ def _fma(typingctx, a, b, c):
     def codegen(context, builder, signature, args):
         return builder.fma(*args)
     return sig, codegen
+
+
+def _minmax_intrinsic(name, doc):
+    @intrinsic
+    def fn(typingctx, a, b):
+        sig = _nbtypes.float64(_nbtypes.float64, _nbtypes.float64)
+
+        def codegen(context, builder, signature, args):
+            t = args[0].type
+            f = builder.module.declare_intrinsic(name, [t], _llir.FunctionType(t, [t, t]))
+            return builder.call(f, args)
+        return sig, codegen
+    fn.__doc__ = doc
+    return fn
+
+
+_minnum = _minmax_intrinsic("llvm.minnum", """_minnum(a, b) -> the smaller of a and b (IEEE 754 minNum, LLVM
+``llvm.minnum.f64``: a NaN operand gives the other). For the running extremes of the sweep kernel
+(``acc[p] = _minnum(acc[p], x)``): a value computed from the old one, so the store stays a plain vector store;
+``min(acc[p], x)`` is a select of the loaded value, which LLVM turns into a masked store (VMASKMOVPD, about
+12 cycles per store on AMD Zen: the recorded periods ran at twice the cost of the transient on AVX2).
+Same result as ``min`` for any two numbers but +-0 and NaN (never accumulated: a diverged lane's extremes
+are reported as NaN).""")
+_maxnum = _minmax_intrinsic("llvm.maxnum", """_maxnum(a, b) -> the larger of a and b (IEEE 754 maxNum, LLVM
+``llvm.maxnum.f64``); see ``_minnum``.""")
 
 
 @njit(cache=True, inline="always")

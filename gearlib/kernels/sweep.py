@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from .grid import CHUNK_LANES
-from .steps import DIVERGENCE_LIMIT, _coeffs, _f, _fma, _herm, _leaves, _rk4_region, region_line, step_point
+from .steps import DIVERGENCE_LIMIT, _coeffs, _maxnum, _minnum, _f, _fma, _herm, _leaves, _rk4_region, region_line, step_point
 
 
 #: Lanes per chunk are padded to a multiple of this (the vector loops, 8 points per iteration, then run
@@ -89,10 +89,10 @@ def _lane_rec(p, x, v, xs, vs, cand, xmin, xmax, fmin, fmax, Tl, sl, ol, lr, hr,
     fx = _fma(s_, xx, o_)
     fa = K0 * fx
     fb = Kp * fx
-    xmin[p] = min(xmin[p], xx)
-    xmax[p] = max(xmax[p], xx)
-    fmin[p] = min(fmin[p], min(fa, fb))
-    fmax[p] = max(fmax[p], max(fa, fb))
+    xmin[p] = _minnum(xmin[p], xx)
+    xmax[p] = _maxnum(xmax[p], xx)
+    fmin[p] = _minnum(fmin[p], min(fa, fb))
+    fmax[p] = _maxnum(fmax[p], max(fa, fb))
     return cc
 
 
