@@ -73,10 +73,16 @@ _maxnum = _minmax_intrinsic("llvm.maxnum", """_maxnum(a, b) -> the larger of a a
 
 
 @njit(cache=True, inline="always")
+def _f_clip(x, nb, bb):
+    """f(X) of eq. (16), X - clip(X, -b, b) with nb = -b, bb = b (``_f``, and ``_rk4_core`` with -b formed once)."""
+    return x - max(nb, min(x, bb))
+
+
+@njit(cache=True, inline="always")
 def _f(x, b):
     """Backlash function f(X) (paper eq. 16), branch-free: X - clip(X, -b, b), which is X - b above b,
     X + b below -b and exactly 0 inside (the same IEEE results as the three-branch form)."""
-    return x - max(-b, min(x, b))
+    return _f_clip(x, -b, b)
 
 
 @njit(cache=True, inline="always")
@@ -441,24 +447,39 @@ def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1
 
 
 @njit(cache=True, inline="always")
+def _f_line(x, sl, ol):
+    """f(X) of one region of eq. (16) as a line, sl X + ol (``region_line``): one FMA."""
+    return _fma(sl, x, ol)
+
+
+@njit(cache=True, inline="always")
+def _rk4(f, fa, fb, xx, vv, h, hh, hs, c0, cm, c1, g0, gm, g1, K0, Km, K1):
+    """Classical RK4 step of eq. (17), X'' = g - c X' - K f(X), the one arithmetic of every kernel: f(X) =
+    f(X, fa, fb) is ``_f_clip`` (f itself, fa, fb = -b, b) or ``_f_line`` (one region's line, fa, fb = sl,
+    ol); hh = h/2, hs = h/6; c = 2 zeta D, g = Fm + Fa Omega^2 cos(.) and K at the step's start, midpoint and
+    end. Returns (X, X')."""
+    k1 = _fma(-K0, f(xx, fa, fb), _fma(-c0, vv, g0))
+    x2 = _fma(hh, vv, xx)
+    v2 = _fma(hh, k1, vv)
+    k2 = _fma(-Km, f(x2, fa, fb), _fma(-cm, v2, gm))
+    x3 = _fma(hh, v2, xx)
+    v3 = _fma(hh, k2, vv)
+    k3 = _fma(-Km, f(x3, fa, fb), _fma(-cm, v3, gm))
+    x4 = _fma(h, v3, xx)
+    v4 = _fma(h, k3, vv)
+    k4 = _fma(-K1, f(x4, fa, fb), _fma(-c1, v4, g1))
+    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv)
+
+
+@njit(cache=True, inline="always")
 def _rk4_region(xx, vv, h, hh, hs, sl, ol, c0, cm, c1, g0, gm, g1, K0, Km, K1):
-    """``_rk4_core`` with f(X) of one region of eq. (16) at every stage: f = sl X + ol (one FMA) with
+    """``_rk4`` with f(X) of one region of eq. (16) at every stage: f = sl X + ol (``_f_line``) with
     (sl, ol) = (1, -b) above +b, (1, b) below -b, (0, 0) in the dead zone (``region_line``). Inside its
     region this is bit for bit ``_f`` (fma(1, x, -b) = x - b, fma(0, x, 0) = +0 = x - x), so a step whose
     cubic stays in the region of its start (``_leaves`` false) gets the bits of ``_rk4_core`` unless a
     stage point strays over the kink; a step ``_leaves`` flags is this step's trial for ``step_point``.
     Returns (X, X')."""
-    k1 = _fma(-K0, _fma(sl, xx, ol), _fma(-c0, vv, g0))
-    x2 = _fma(hh, vv, xx)
-    v2 = _fma(hh, k1, vv)
-    k2 = _fma(-Km, _fma(sl, x2, ol), _fma(-cm, v2, gm))
-    x3 = _fma(hh, v2, xx)
-    v3 = _fma(hh, k2, vv)
-    k3 = _fma(-Km, _fma(sl, x3, ol), _fma(-cm, v3, gm))
-    x4 = _fma(h, v3, xx)
-    v4 = _fma(h, k3, vv)
-    k4 = _fma(-K1, _fma(sl, x4, ol), _fma(-c1, v4, g1))
-    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv)
+    return _rk4(_f_line, sl, ol, xx, vv, h, hh, hs, c0, cm, c1, g0, gm, g1, K0, Km, K1)
 
 
 @njit(cache=True, inline="always")
@@ -492,19 +513,6 @@ def _leaves(xx, xn, vv, vn, h3, lo_r, hi_r):
 
 @njit(cache=True, inline="always")
 def _rk4_core(xx, vv, h, hh, hs, bb, nb, c0, cm, c1, g0, gm, g1, K0, Km, K1):
-    """The RK4 arithmetic of ``_rk4_stages`` (which calls it) with its per-point and per-step factors
-    supplied: hh = h/2, hs = h/6, nb = -b, c = 2 zeta D and g = Fm + Fa Omega^2 cos(.) at the step's start, midpoint and end
-    (bit for bit the same operations, with the factors formed once by the caller).
-    Returns (X, X')."""
-    f0 = xx - max(nb, min(xx, bb))
-    k1 = _fma(-K0, f0, _fma(-c0, vv, g0))
-    x2 = _fma(hh, vv, xx)
-    v2 = _fma(hh, k1, vv)
-    k2 = _fma(-Km, x2 - max(nb, min(x2, bb)), _fma(-cm, v2, gm))
-    x3 = _fma(hh, v2, xx)
-    v3 = _fma(hh, k2, vv)
-    k3 = _fma(-Km, x3 - max(nb, min(x3, bb)), _fma(-cm, v3, gm))
-    x4 = _fma(h, v3, xx)
-    v4 = _fma(h, k3, vv)
-    k4 = _fma(-K1, x4 - max(nb, min(x4, bb)), _fma(-c1, v4, g1))
-    return _fma(hs, _fma(2.0, v2 + v3, vv + v4), xx), _fma(hs, _fma(2.0, k2 + k3, k1 + k4), vv)
+    """``_rk4`` with f itself (``_f_clip``; nb = -b) and its per-point and per-step factors supplied, as
+    ``_rk4_stages`` (which calls it) forms them. Returns (X, X')."""
+    return _rk4(_f_clip, nb, bb, xx, vv, h, hh, hs, c0, cm, c1, g0, gm, g1, K0, Km, K1)
