@@ -404,15 +404,24 @@ def step_point(x, v, dx, dv, h, j, u0, du, K, D, C, Sn, z2, Fm, Ac, As, b, tange
 
 
 @njit(cache=True, inline="always")
+def _forcing(fm, ac, nas, phi0, C0, Cm, C1, S0, Sm, S1):
+    """The forcing of eq. (17), g = Fm + Fa Omega^2 cos(Omega tau + phi) = fma(ac, C, fma(-as, S, Fm)) at a
+    step's start, midpoint and end (ac = Fa Omega^2 cos(phi), nas = -Fa Omega^2 sin(phi); C, S = cos, sin
+    of the phase there): the one rule of every kernel. ``phi0``: phi = 0, the sin term left out (the same
+    bits, fma(-0, S, Fm) = Fm)."""
+    if phi0:
+        return _fma(ac, C0, fm), _fma(ac, Cm, fm), _fma(ac, C1, fm)
+    return _fma(ac, C0, _fma(nas, S0, fm)), _fma(ac, Cm, _fma(nas, Sm, fm)), _fma(ac, C1, _fma(nas, S1, fm))
+
+
+@njit(cache=True, inline="always")
 def _rk4_stages(xx, vv, h, bb, zz, fm, ac, as_, K0, Km, K1, D0, Dm, D1, C0, Cm, C1, S0, Sm, S1):
     """Classical RK4 step of eq. (17), X'' = Fm + Fa Omega^2 cos(Omega tau + phi) - 2 zeta D X' - K f(X),
     with the coefficients K, D and cos, sin of the forcing phase at the step's start (0), midpoint (m) and
     end (1); ac = Fa Omega^2 cos(phi), as_ = Fa Omega^2 sin(phi), zz = 2 zeta. Returns (X, X') at the end.
     Written with explicit fused multiply-adds (``_fma``): fewer roundings and about 1.6x the throughput of
     separate multiplies and adds."""
-    g0 = _fma(ac, C0, _fma(-as_, S0, fm))
-    gm = _fma(ac, Cm, _fma(-as_, Sm, fm))
-    g1 = _fma(ac, C1, _fma(-as_, S1, fm))
+    g0, gm, g1 = _forcing(fm, ac, -as_, False, C0, Cm, C1, S0, Sm, S1)
     return _rk4_core(xx, vv, h, 0.5 * h, h * (1.0 / 6.0), bb, -bb, zz * D0, zz * Dm, zz * D1, g0, gm, g1, K0, Km,
                      K1)
 
@@ -433,16 +442,7 @@ def _coeffs(p, zl, fl, acl, asl, zu, phi0, c0s, cms, c1s, D0, Dm, D1, C0, Cm, C1
         cm = zz * Dm
         c1 = zz * D1
     fm = fl[p]
-    ac = acl[p]
-    if phi0:
-        g0 = _fma(ac, C0, fm)
-        gm = _fma(ac, Cm, fm)
-        g1 = _fma(ac, C1, fm)
-    else:
-        nas = -asl[p]
-        g0 = _fma(ac, C0, _fma(nas, S0, fm))
-        gm = _fma(ac, Cm, _fma(nas, Sm, fm))
-        g1 = _fma(ac, C1, _fma(nas, S1, fm))
+    g0, gm, g1 = _forcing(fm, acl[p], -asl[p], phi0, C0, Cm, C1, S0, Sm, S1)
     return c0, cm, c1, g0, gm, g1
 
 
