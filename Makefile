@@ -36,6 +36,11 @@ QUICK  ?=
 WIDE_VECTORS ?= 1
 
 export MPLBACKEND := Agg
+# numpy's AVX-512 code paths (SVML) give float64 cos, sin, exp, log, ... that differ from libm's in the last
+# bits, and the coefficient tables and stiffness integrals are computed with them: the same inputs then give
+# other bits on an AVX-512 host than on an AVX2 one. With these dispatch targets off, numpy uses the same
+# paths on both (libm's results, tests/test_host_independence.py; docs/design.md, "Reproducibility").
+export NPY_DISABLE_CPU_FEATURES := X86_V4 AVX512_ICL AVX512_SPR
 # NUMBA_CPU_FEATURES=<host features>,-prefer-256-bit on AVX-512 hosts (nothing elsewhere), for the commands
 # below; expanded when a recipe runs, i.e. after `make env` has built .venv
 WIDE_PY := import llvmlite.binding as ll; f = ll.get_host_cpu_features().flatten(); \

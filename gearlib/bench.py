@@ -74,8 +74,9 @@ def _labels_equal(a, b):
 
 def host() -> dict:
     """host() -> {"cpu": LLVM's name of this CPU, "vector_bits": 512 when the kernels may use AVX-512 registers
-    (NUMBA_CPU_FEATURES without -prefer-256-bit, Makefile), 256 with AVX2, else 128}: the numbers of ``run``
-    depend on it (docs/engine.md §8: the same kernel runs 4 lanes per instruction on an AVX2 host)."""
+    (NUMBA_CPU_FEATURES without -prefer-256-bit, Makefile), 256 with AVX2, else 128, "numpy_avx512":
+    ``store.numpy_avx512()``}: the numbers of ``run`` depend on it (docs/engine.md §8: the same kernel runs 4
+    lanes per instruction on an AVX2 host)."""
     import os
 
     import llvmlite.binding as ll
@@ -83,7 +84,9 @@ def host() -> dict:
     feats = os.environ.get("NUMBA_CPU_FEATURES") or ll.get_host_cpu_features().flatten()
     f = set(feats.split(","))
     bits = 512 if "+avx512f" in f and "-prefer-256-bit" in f else 256 if "+avx2" in f or "+avx512f" in f else 128
-    return {"cpu": ll.get_host_cpu_name(), "vector_bits": bits}
+    from .store import numpy_avx512
+
+    return {"cpu": ll.get_host_cpu_name(), "vector_bits": bits, "numpy_avx512": numpy_avx512()}
 
 
 def run(quick: bool = False, explore: bool = True, maps: bool = True, runs: bool = True) -> dict:

@@ -68,8 +68,9 @@ class StoreError(ValueError):
 
 @lru_cache(maxsize=1)
 def numerics() -> dict:
-    """numerics() -> {"gearlib": version, "numba": ..., "numpy": ..., "sources": sha256 prefix of
-    NUMERIC_SOURCES}: what must be equal for two runs to give bit-identical chunks."""
+    """numerics() -> {"gearlib": version, "numba": ..., "numpy": ..., "numpy_avx512": whether numpy's AVX-512
+    code paths are on (``numpy_avx512``), "sources": sha256 prefix of NUMERIC_SOURCES}: what must be equal
+    for two runs to give bit-identical chunks."""
     import numba
 
     here = Path(__file__).resolve().parent
@@ -79,7 +80,17 @@ def numerics() -> dict:
             h.update(f.relative_to(here).as_posix().encode() + b"\0" + f.read_bytes())
     gl = sys.modules.get("gearlib")
     return {"gearlib": str(getattr(gl, "__version__", "unknown")), "numba": numba.__version__,
-            "numpy": np.__version__, "sources": h.hexdigest()[:16]}
+            "numpy": np.__version__, "numpy_avx512": numpy_avx512(), "sources": h.hexdigest()[:16]}
+
+
+def numpy_avx512() -> bool:
+    """numpy_avx512() -> bool: numpy dispatches its AVX-512 code paths in this process. Their float64 cos,
+    sin, exp, log, ... (SVML) differ from libm's in the last bits, so the coefficient tables and stiffness
+    of a run, and with them every result's bits, depend on it. The Makefile turns them off
+    (NPY_DISABLE_CPU_FEATURES, read when numpy is imported; docs/design.md, "Reproducibility")."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    return any(__cpu_features__.get(t, False) for t in __cpu_dispatch__ if t not in ("X86_V2", "X86_V3"))
 
 
 def plain(obj):

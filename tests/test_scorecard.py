@@ -193,12 +193,14 @@ def test_block_exponents_are_aligned():
 def test_batch_exponent_has_its_spread():
     """A non-periodic point carries the exponent as the mean of LLE_BLOCKS blocks and its standard error;
     the weakly chaotic window of the smaller-error heavy-load reading (zeta = 0.0097-0.0102, exponents
-    ~0.01) is chaos by the bound LLE_CHAOS_FLOOR + 3 x error at every value at publication resolution, and
-    at most values at the quick one, whose shorter blocks spread more (measured with gearlib 0.3: 4 of 6;
-    each value's verdict there depends on the rounding of a chaotic trajectory)."""
+    ~0.01) is chaos by the bound LLE_CHAOS_FLOOR + 3 x error at most values at both resolutions (measured
+    with the libm-valued tables of tests/test_host_independence.py: 5 of 6 at publication, zeta = 0.0098 at
+    0.0112 +- 0.0031 just under its bound 0.0113; 4 of 6 quick, whose shorter blocks spread more; 6 of 6 at
+    publication on the AVX-512 host of gearlib 0.3, numpy's AVX-512 paths on: each value's verdict depends on
+    the rounding of a chaotic trajectory)."""
     zetas = (0.0097, 0.0098, 0.0099, 0.01, 0.0101, 0.0102)
     base = paper_params("heavy", **sc.HEAVY_LOADS["smaller error"])
-    for res, need in ((sc.PUBLICATION, 6), (sc.QUICK, 4)):
+    for res, need in ((sc.PUBLICATION, 5), (sc.QUICK, 4)):
         b = sc_batch.Batch(res)
         keys = [b.want(sc_batch.Spec(base, "zeta", z)) for z in zetas]
         b.run()
