@@ -78,7 +78,7 @@ lock: ## resolve environment.txt into requirements.lock (a fresh throw-away venv
 sync: env ## bring every jupytext pair notebooks/NN_name.py <-> .ipynb in step (the newer side wins)
 	$(VENV)/bin/jupytext --sync $(NOTEBOOKS)
 
-PYTEST_UNIT      := $(PY) -m pytest tests
+PYTEST_UNIT      := $(PY) -m pytest --durations=15 tests
 PYTEST_NOTEBOOKS := GEARLIB_QUICK=1 $(PY) -m pytest --nbval-lax --nbval-current-env \
                     --nbval-cell-timeout=$(NBVAL_TIMEOUT) -p no:cacheprovider $(NOTEBOOKS)
 
