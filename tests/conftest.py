@@ -23,9 +23,10 @@ honour_sigint()
 
 @lru_cache(maxsize=None)
 def quick_scorecard_json(*options) -> dict:
-    """The object of ``python -m gearlib scorecard --quick --json *options``, computed in a subprocess with
-    the scorecard's disk cache off (from the code under test), once per session and option set."""
-    env = dict(os.environ, GEARLIB_NO_CACHE="1")
+    """The object of ``python -m gearlib scorecard --quick --json *options``, computed in a subprocess from the
+    code under test (GEARLIB_CACHE=write: the disk cache is never read, the rows are written to it for the
+    notebooks of the same ``make test``), once per session and option set."""
+    env = dict(os.environ, GEARLIB_CACHE="write")
     out = subprocess.run([sys.executable, "-m", "gearlib", "scorecard", "--quick", "--json", *options],
                          capture_output=True, text=True, timeout=900, env=env)
     assert out.returncode == 0, out.stderr

@@ -21,9 +21,11 @@ Re-pinned when the heavy load became the heavier-load reading (Fm 0.4, Fa 0.2; d
 "Heavy load as a heavier load"): 44/61, Z14 newly mismatched (the heavier load's chaos at very low zeta lies
 at zeta = 0.0012-0.0016, below the table's 0.004-0.02).
 
-The cache is turned off so that the pin is computed from the code under test, not read back from a file;
-the quick scorecard takes about 40 s uncached on the 2-core machine (numba kernels already compiled; the
-diagnosis runs every mismatch from other initial states, shifted values, a longer transient and other readings).
+The cache is never read (GEARLIB_CACHE=write, tests/conftest.py) so that the pin is computed from the code
+under test, not read back from a file; the rows are written to it, and the notebooks of the same `make test`
+read them instead of computing the quick scorecard again. The quick scorecard takes about 40 s on the
+AVX-512 machine and about 2 minutes on the AVX2 one (numba kernels already compiled; the diagnosis runs every
+mismatch from other initial states, shifted values, a longer transient and other readings).
 """
 from gearlib import scorecard
 
@@ -38,7 +40,7 @@ MISMATCHED = {"B04", "B09", "B11", "B13", "B15", "B17", "B18", "B19", "O08", "O0
 
 def test_quick_scorecard_is_pinned():
     """Through ``python -m gearlib scorecard --quick --json`` (``scorecard.evaluate(quick=True)`` with the
-    default set-up, cache off; the same object the evidence tests read, computed once per session)."""
+    default set-up, cache not read; the same object the evidence tests read, computed once per session)."""
     obj = quick_scorecard_json()
     rows = obj["statements"]
     assert [r["id"] for r in rows] == [r["id"] for r in scorecard.load_statements()]

@@ -312,6 +312,19 @@ def test_cache_round_trip_and_key(monkeypatch, tmp_path):
     sc_cache.store(k_quick, rows)
     assert sc_cache.load(k_quick) == rows
     assert os.listdir(tmp_path / "cache") == [f"scorecard-{k_quick}.json"]
+    # a reading of setup_of has its own entry, one per set of fields
+    diss = sc.setup_of(friction="dissipative")
+    k_diss = sc_cache.cache_key(sc.QUICK, True, table_file, diss.cache_key)
+    assert k_diss not in (k_quick, sc_cache.cache_key(sc.QUICK, True, table_file,
+                                                      sc.setup_of(friction="ref29").cache_key))
+    assert k_diss == sc_cache.cache_key(sc.QUICK, True, table_file, sc.setup_of(friction="dissipative").cache_key)
+    assert sc_cache.load(k_diss) is None
+    # GEARLIB_CACHE=write: rows are kept but never read back (the tests compute from the code)
+    monkeypatch.setenv("GEARLIB_CACHE", "write")
+    assert sc_cache.load(k_quick) is None
+    sc_cache.store(k_diss, rows)
+    monkeypatch.delenv("GEARLIB_CACHE")
+    assert sc_cache.load(k_diss) == rows
     monkeypatch.setenv("GEARLIB_NO_CACHE", "1")
     assert sc_cache.cache_key(sc.QUICK, True, table_file) is None
 

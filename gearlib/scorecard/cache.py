@@ -1,9 +1,12 @@
 """The on-disk cache of ``evaluate()`` rows for the default set-up (written atomically by ``files``).
 
 ``make figures`` and the notebooks evaluate the same scorecard several times; the rows of the default
-set-up (``paper_params``, the whole table) are kept in ``CACHE_DIR`` as JSON. The key hashes every source
-file of gearlib (``.py`` and ``.csv``), the statement table read, the resolution used and whether causes were
-diagnosed, so any change recomputes. ``GEARLIB_NO_CACHE=1`` disables the cache. Every file is written to a
+set-up (``paper_params``, the whole table) and of the readings of ``setup_of`` (the whole table) are kept in
+``CACHE_DIR`` as JSON. The key hashes every source file of gearlib (``.py`` and ``.csv``), the statement
+table read, the resolution used, whether causes were diagnosed and the reading's fields, so any change
+recomputes. ``GEARLIB_NO_CACHE=1`` disables the cache; ``GEARLIB_CACHE=write`` computes every scorecard from
+the code and keeps its rows without reading any (the tests: their rows are computed from the code under
+test, and the notebooks of the same ``make test`` read them). Every file is written to a
 temporary file beside the target and renamed into place (``files.write_text``): a reader never sees half a
 file, and two processes writing the same entry do not collide.
 """
@@ -23,9 +26,10 @@ CACHE_DIR = Path(__file__).resolve().parents[2] / "build" / "cache"
 _PACKAGE = Path(__file__).resolve().parents[1]
 
 
-def cache_key(res, diagnose, table) -> str | None:
-    """cache_key(res, diagnose, table) -> the entry name of the rows at resolution ``res`` (a
-    ``Resolution``) of the statement table file ``table``, or None when ``GEARLIB_NO_CACHE`` is set."""
+def cache_key(res, diagnose, table, reading="") -> str | None:
+    """cache_key(res, diagnose, table, reading="") -> the entry name of the rows at resolution ``res`` (a
+    ``Resolution``) of the statement table file ``table`` for the set-up ``reading`` ("" the default, else
+    the ``cache_key`` of a ``setup_of`` set-up), or None when ``GEARLIB_NO_CACHE`` is set."""
     if os.environ.get("GEARLIB_NO_CACHE"):
         return None
     h = hashlib.sha256()
@@ -35,6 +39,8 @@ def cache_key(res, diagnose, table) -> str | None:
             h.update(f.read_bytes())
     h.update(Path(table).read_bytes())
     h.update(repr((res, bool(diagnose))).encode())
+    if reading:
+        h.update(str(reading).encode())
     return h.hexdigest()[:24]
 
 
@@ -43,8 +49,8 @@ def _path(key):
 
 
 def load(key):
-    """load(key) -> the cached rows, or None (no key, no entry, or an unreadable one)."""
-    if key is None:
+    """load(key) -> the cached rows, or None (no key, no entry, an unreadable one, or GEARLIB_CACHE=write)."""
+    if key is None or os.environ.get("GEARLIB_CACHE") == "write":
         return None
     try:
         return json.loads(_path(key).read_text(encoding="utf-8"))

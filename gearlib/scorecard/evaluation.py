@@ -81,8 +81,9 @@ def evaluate(setup=None, quick=False, *, resolution=None, statements=None, diagn
     stated, computed, match (bool), cause (for every mismatch when ``diagnose``: '<cause>: <why>', the cause
     one of ``CAUSES``, with the table's note appended; '' for matches), evidence (a point that reproduces the
     stated state, or None), note, quote. Deterministic."""
-    default = setup is None and statements is None
-    key = cache.cache_key(resolve(quick, resolution), diagnose, _table.DATA_PATH) if default else None
+    reading = "" if setup is None else getattr(setup, "cache_key", None)  # None: a set-up of the caller's own
+    key = (cache.cache_key(resolve(quick, resolution), diagnose, _table.DATA_PATH, reading)
+           if statements is None and reading is not None else None)
     rows = cache.load(key)
     if rows is None:
         rows = evaluate_many([setup], quick, resolution=resolution, statements=statements, diagnose=diagnose)[0]

@@ -67,6 +67,7 @@ def setup_of(heavy=None, **fields):
         setup(load)
     setup.fields = dict(fields)
     setup.heavy = heavy
+    setup.cache_key = repr(("setup_of", sorted(fields.items()), sorted(heavy.items())))  # scorecard.cache
     return setup
 
 
