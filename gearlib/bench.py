@@ -237,6 +237,15 @@ sys.stdout.write(kernels.run_points.inspect_asm(kernels.run_points.signatures[0]
 """
 
 
+def masked_store(line: str) -> bool:
+    """masked_store(line) -> bool: an x86 (AT&T) instruction is a vector store under a mask: AVX2 VMASKMOVPD /
+    VMASKMOVPS with the memory operand last (the load form has it first), AVX-512 vmov... mem {%k}."""
+    ln = line.split("#")[0].strip()
+    if ln.startswith("vmaskmov"):
+        return ln.endswith(")")
+    return ln.startswith("vmov") and "{%k" in ln and ln.split("{")[0].strip().endswith(")")
+
+
 def _vector_loops(asm: str, max_len: int = 200):
     """Innermost loops of an x86 asm listing that use the widest vector registers of the listing (zmm on
     AVX-512 hosts, ymm on AVX2 ones): per loop the instruction counts and the doubles per register."""
@@ -269,7 +278,7 @@ def _vector_loops(asm: str, max_len: int = 200):
                     1 if re.match(r"v(add|sub|mul|div)pd", x.split()[0]) else 0 for x in vec)
         out.append({"label": tgt, "register": reg, "lanes": 8 if reg == "zmm" else 4, "instructions": len(body),
                     "vector_instructions": len(vec), "flops_per_lane": flops,
-                    "masked_stores": sum(x.split()[0] in ("vmaskmovpd", "vmaskmovps") for x in body),
+                    "masked_stores": sum(masked_store(x) for x in body),
                     "ops": dict(ops.most_common())})
     return out
 
@@ -278,8 +287,8 @@ def kernel_loops() -> list:
     """kernel_loops() -> list of dicts: the vectorised inner loops of ``kernels.run_points`` as compiled on
     this machine (a fresh compile in a temporary numba cache, with this process's NUMBA_CPU_FEATURES):
     instructions per iteration (``lanes`` point-steps: 8 on zmm registers, AVX-512; 4 on ymm, AVX2), of
-    them vector (``register`` / mask) instructions, the AVX2 masked stores (VMASKMOVPD, microcoded on AMD
-    Zen) and the floating-point operations per lane (FMA 2, add / sub / mul / div 1; min, max, abs,
+    them vector (``register`` / mask) instructions, the masked stores (``masked_store``; VMASKMOVPD is
+    microcoded on AMD Zen) and the floating-point operations per lane (FMA 2, add / sub / mul / div 1; min, max, abs,
     compares 0). The source of FLOPS_PER_POINT_STEP and of the counts in docs/engine.md. Takes a minute
     (compilation)."""
     import os

@@ -9,7 +9,7 @@ import pytest
 from numba import njit
 
 import gearlib as gl
-from gearlib import engine
+from gearlib import bench, engine
 from gearlib.engine import Points
 from gearlib.kernels import steps
 
@@ -295,13 +295,8 @@ def _acc_maxnum(acc, x):
 
 
 def _masked_stores(asm):
-    """Vector stores under a mask in an x86 listing: AVX2 VMASKMOVPD, AVX-512 vmovupd ... {%k}."""
-    def masked_store(ln):
-        ln = ln.strip()
-        if ln.startswith("vmaskmov"):  # store form: the memory operand last
-            return ln.rstrip().endswith(")")
-        return ln.startswith("vmov") and "{%k" in ln and ln.split("{")[0].strip().endswith(")")
-    return sum(masked_store(ln) for ln in asm.splitlines())
+    """Vector stores under a mask in an x86 listing (``bench.masked_store``)."""
+    return sum(bench.masked_store(ln) for ln in asm.splitlines())
 
 
 def test_running_extremes_keep_plain_vector_stores():
