@@ -1,7 +1,5 @@
 """``python -m gearlib``: the command line interface (gearlib.cli)."""
-import sys
-
-from gearlib.cli import main
+from gearlib.cli import program
 
 if __name__ == "__main__":
-    sys.exit(main())
+    program()

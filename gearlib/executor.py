@@ -348,6 +348,16 @@ def machine_memory() -> int:
     return int(total) or 1 << 34
 
 
+def _import_result_modules():
+    """Import now, before the first chunk, what the callers need to build the Dataset of a stopped run:
+    xarray, and the duck-array modules (dask.array, also behind ``lazy``) that xarray imports when it
+    builds its first Dataset: 0.6 s on the 2-core AVX2 host, which a stop request must not wait for. A
+    run's first Dataset needs them in any case, so this moves the time and adds none."""
+    import xarray as xr
+
+    xr.Dataset({"x": ("d", np.zeros(1))})
+
+
 def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="parallel", state=None,
         carry=None, chunk=None, cost_s=None, batched=True, store=None, kind="points", arguments=None,
         inputs=None, scheduler=None, progress=None, desc="points", lazy=None, grace_s=None) -> RunResult:
@@ -388,8 +398,7 @@ def run(points, func, *, outputs: dict, kwargs=None, per_point=None, order="para
         lazy = False
     elif lazy is None:
         lazy = 2 * P * _bytes_per_point(outputs) > MEMORY_FRACTION * machine_memory()  # outputs + the Dataset
-    if lazy:
-        import dask.array  # noqa: F401 - now, not after a stop request (it takes ~0.3 s)
+    _import_result_modules()
     import numba
     threads = numba.get_num_threads()
 

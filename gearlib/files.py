@@ -164,6 +164,18 @@ def _blocks(ds):
     return ds.assign(new)
 
 
+def import_netcdf_writer() -> None:
+    """import_netcdf_writer() -> None: import now what ``write_netcdf`` needs (netCDF4, dask, and
+    dask.distributed, which xarray's writer imports to ask for the active scheduler even for a synchronous
+    write): 0.3-0.5 s on the 2-core AVX2 host. A long run calls it before computing, so that writing its
+    finished points after a stop request does not wait for imports."""
+    import dask.callbacks  # noqa: F401
+    import netCDF4  # noqa: F401
+    import xarray  # noqa: F401
+    with contextlib.suppress(ImportError):
+        import distributed  # noqa: F401
+
+
 def write_netcdf(ds, path, **kwargs) -> Path:
     """write_netcdf(ds, path, **to_netcdf_kwargs) -> Path
 

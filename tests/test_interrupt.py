@@ -18,7 +18,7 @@ import xarray as xr
 import gearlib as gl
 
 NUM, START, STOP = 1500, 0.05, 2.2
-RUN = dict(transient=1000, periods=128)  # ~0.6 s of computing on 2 idle cores: 30 chunks of 50 points
+RUN = dict(transient=1000, periods=128)  # ~2 s of computing on 2 cores: 30 chunks of 50 points
 ARGS = ["sweep", "--param", "Omega", "--start", str(START), "--stop", str(STOP), "--num", str(NUM),
         "--transient", str(RUN["transient"]), "--periods", str(RUN["periods"]), "--chunk", "50"]
 VARS = ("poincare_X", "poincare_V", "x_min", "x_max", "Fk_min", "Fk_max", "status", "impact", "final_X", "final_V")

@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import signal
 import sys
 import threading
 
-__all__ = ["main", "build_parser", "CLIError", "subcommand_modules"]
+__all__ = ["main", "program", "build_parser", "CLIError", "subcommand_modules"]
 
 
 class CLIError(Exception):
@@ -69,6 +70,24 @@ def honour_sigint() -> None:
     ``files``) leaves an ignored SIGINT ignored, as its caller chose."""
     if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def program(argv=None) -> None:
+    """program(argv=None) -> never returns: ``python -m gearlib`` and the ``gearlib`` script, which exit with
+    the status of ``main(argv)``.
+
+    A run stopped by a signal (status 128 + signum: 130 for Ctrl-C) has written and closed its files and
+    released its locks by the time ``main`` returns; it then flushes stdout and stderr and leaves at once
+    (``os._exit``) instead of waiting for the interpreter's teardown, which after a sweep (numba's thread
+    pool, dask, HDF5) took 0.5-0.8 s on the 2-core AVX2 host (0.03 s with ``os._exit``): a third of the
+    2 s a stop may take. Other statuses exit as usual (``sys.exit``). Only the program does this; ``main``
+    called from Python returns its status."""
+    code = int(main(argv) or 0)
+    if code > 128:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
 
 
 def main(argv=None) -> int:

@@ -123,6 +123,7 @@ def run_long(args, compute, report) -> int:
     try:
         if out:
             files.check_output(out, force=args.force)
+            files.import_netcdf_writer()
         try:
             ds = compute()
         except executor.Interrupted as exc:
