@@ -23,9 +23,10 @@ at zeta = 0.0012-0.0016, below the table's 0.004-0.02).
 
 The cache is never read (GEARLIB_CACHE=write, tests/conftest.py) so that the pin is computed from the code
 under test, not read back from a file; the rows are written to it, and the notebooks of the same `make test`
-read them instead of computing the quick scorecard again. The quick scorecard takes about 40 s on the
+read them instead of computing the quick scorecard again. The quick scorecard took about 40 s on the
 AVX-512 machine and about 2 minutes on the AVX2 one (numba kernels already compiled; the diagnosis runs every
-mismatch from other initial states, shifted values, a longer transient and other readings).
+mismatch from other initial states, shifted values, a longer transient and other readings), about 1 minute
+there since scipy's RK45 (the likely numerics) runs only for the mismatches the other causes leave open.
 """
 from gearlib import scorecard
 

@@ -119,6 +119,10 @@ def evidence(params, load, x0, v0, state, resolution=None) -> dict:
     return out
 
 
+#: What ``Diagnosis.numerics`` returns while it needs the likely numerics and they are not yet wanted.
+_NOT_YET = object()
+
+
 class Context:
     """Context(batch, setups, diagnose_numerics=True): the batches the diagnosis of one evaluation runs on:
     the evaluation's ``batch``, a batch with LONG_TRANSIENT_FACTOR x the transient, one batch per likely
@@ -134,17 +138,36 @@ class Context:
             self.numerics = {n: Batch(dataclasses.replace(res, numerics=n), batch.base_of) for n in LIKELY_NUMERICS}
         self.readings = {id(s): reading_setups(s) for s in setups}
 
-    def run(self):
-        for b in (self.batch, self.long_batch, *self.numerics.values()):
+    def run(self, diagnoses) -> list:
+        """run(diagnoses) -> [(cause text, evidence or None), ...] of every ``Diagnosis``, in order.
+
+        In two stages with the same outcome as one: the evaluation's batch and the long transient first,
+        then the likely numerics only for the mismatches the causes before them leave open (the numerics
+        are tried after the coexisting attractors, the shifted windows and the long transient; scipy's
+        RK45 among them, one Python call per point, took 90 % of a quick scorecard run for every mismatch:
+        cProfile, 244 of 269 s). Every point's state is the same whatever else its batch holds."""
+        for b in (self.batch, self.long_batch):
             b.run()
+        out = [d.finish() for d in diagnoses]
+        waiting = [i for i, o in enumerate(out) if o is None]
+        for i in waiting:
+            diagnoses[i].request_numerics()
+        for b in self.numerics.values():
+            b.run()
+        for i in waiting:
+            out[i] = diagnoses[i].finish()
+        return out
 
 
 class Diagnosis:
-    """Diagnosis(ctx, row, setup, info): the diagnostic points of one mismatch are wanted at creation; after
-    ``ctx.run()``, ``finish()`` returns (cause text, evidence or None); the text starts with the cause."""
+    """Diagnosis(ctx, row, setup, info): the diagnostic points of one mismatch are wanted at creation (those
+    of the likely numerics by ``request_numerics``); ``ctx.run([...])`` runs them and returns what
+    ``finish()`` gives: (cause text, evidence or None), the text starting with the cause, or None while the
+    cause depends on the likely numerics and they are not yet wanted."""
 
     def __init__(self, ctx, row, setup, info):
         self.ctx, self.row, self.setup, self.info = ctx, row, setup, info
+        self.numerics_wanted = not ctx.numerics
         self.batch = ctx.batch
         self.res = self.batch.res
         self.load = loads(row)[0]
@@ -196,10 +219,7 @@ class Diagnosis:
                 for v in self.shifted(d):
                     self.want(b, v)
         if self.state_check:
-            for bb in (self.ctx.long_batch, *self.ctx.numerics.values()):
-                for load in (("light", "heavy") if chk == "compare" else (self.load,)):
-                    for v in self.vals:
-                        self.want(bb, v, load=load)
+            self._want_states(self.ctx.long_batch)
             for alt in self.readings.values():
                 for load in (("light", "heavy") if chk == "compare" else (self.load,)):
                     for v in self.vals:
@@ -214,9 +234,19 @@ class Diagnosis:
             for alt in self.readings.values():
                 for s in fig5_specs(b.base_of, alt).values():
                     b.want(s, motion=False)
-            for bb in (self.ctx.long_batch, *self.ctx.numerics.values()):
-                for s in specs.values():
-                    bb.want(s, motion=False)
+
+    def _want_states(self, batch):
+        """The statement's values (both loads for a comparison) from rest in ``batch``."""
+        for load in (("light", "heavy") if self.chk == "compare" else (self.load,)):
+            for v in self.vals:
+                self.want(batch, v, load=load)
+
+    def request_numerics(self):
+        """Want the statement's values in the batches of the likely numerics (``Context.numerics``)."""
+        if self.state_check:
+            for bb in self.ctx.numerics.values():
+                self._want_states(bb)
+        self.numerics_wanted = True
 
     def _judge(self, vals, pts, pts_heavy=None):
         return verdict(self.row, vals, pts, pts_heavy)[1]
@@ -281,10 +311,14 @@ class Diagnosis:
         return None
 
     def numerics(self):
+        """The statement under LONG_TRANSIENT_FACTOR x the transient, then under each likely numerics
+        (``_NOT_YET`` when those are needed and not yet wanted)."""
         alts = [(f"{LONG_TRANSIENT_FACTOR} x the transient ({self.ctx.long_batch.res.transient} periods) from rest",
                  self.ctx.long_batch)]
         alts += [(n.text, b) for n, b in self.ctx.numerics.items()]
-        for text, b in alts:
+        for k, (text, b) in enumerate(alts):
+            if k == 1 and not self.numerics_wanted:
+                return _NOT_YET
             if self.chk == "compare":
                 ok = self._judge(self.vals, self.states(b, self.vals, load="light"),
                                  self.states(b, self.vals, load="heavy"))
@@ -376,7 +410,8 @@ class Diagnosis:
                                f"{', '.join(fmt(o) for o in FIG5_OMEGAS)}"), None
 
     def finish(self):
-        """(cause text 'category: why', evidence dict or None) once the batches have run."""
+        """(cause text 'category: why', evidence dict or None) once the batches have run; None while the
+        cause depends on the likely numerics and they are not yet wanted (``request_numerics``)."""
         if self.chk == "jump":
             cat, txt, ev = self._jump_cause()
         elif self.chk == "fig5":
@@ -388,6 +423,8 @@ class Diagnosis:
             tries += [("numerics", self.numerics), ("reading", self.reading)]
             for name, fn in tries:
                 out = fn()
+                if out is _NOT_YET:
+                    return None
                 if out is not None:
                     cat, (txt, ev) = name, out
                     break

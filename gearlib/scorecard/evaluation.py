@@ -61,9 +61,7 @@ def evaluate_many(setups, quick=False, *, resolution=None, statements=None, diag
                 plans.append((rows[-1], Diagnosis(ctx, row, setup, info)))
         out.append(rows)
     if plans:
-        ctx.run()
-        for r, p in plans:
-            cause, ev = p.finish()
+        for (r, _), (cause, ev) in zip(plans, ctx.run([p for _, p in plans])):
             r["cause"] = cause + (f" (note: {r['note']})" if r["note"] else "")
             r["evidence"] = ev
     return out
