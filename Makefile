@@ -82,11 +82,17 @@ PYTEST_UNIT      := $(PY) -m pytest --durations=15 tests
 PYTEST_NOTEBOOKS := GEARLIB_QUICK=1 $(PY) -m pytest --nbval-lax --nbval-current-env \
                     --nbval-cell-timeout=$(NBVAL_TIMEOUT) -p no:cacheprovider $(NOTEBOOKS)
 
+# the numba kernels compiled first, their groups side by side (gearlib.precompile: two processes; the tests
+# and notebooks then load them from numba's cache instead of compiling them one after the other)
+COMPILE := $(PY) -m gearlib compile
+
 test: env ## unit tests (tests/) and notebooks via nbval at reduced resolution (GEARLIB_QUICK=1)
+	$(call run,$(COMPILE))
 	$(call run,$(PYTEST_UNIT))
 	$(call run,$(PYTEST_NOTEBOOKS))
 
 test-unit: env ## unit tests only: pytest tests/
+	$(call run,$(COMPILE))
 	$(call run,$(PYTEST_UNIT))
 
 test-notebooks: env ## notebooks only: GEARLIB_QUICK=1 pytest --nbval-lax notebooks/*.ipynb
@@ -94,6 +100,7 @@ test-notebooks: env ## notebooks only: GEARLIB_QUICK=1 pytest --nbval-lax notebo
 
 figures: env ## run the figure notebooks headless (papermill) -> build/notebooks/, figures/, reports/
 	@mkdir -p build/notebooks figures reports
+	$(call run,$(COMPILE))
 	@set -e; for nb in $(FIGURE_NOTEBOOKS); do \
 	    out=build/notebooks/$$(basename $$nb); \
 	    echo "papermill $$nb -> $$out$(if $(QUICK), (GEARLIB_QUICK=1))"; \
