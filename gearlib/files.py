@@ -173,7 +173,7 @@ def import_netcdf_writer() -> None:
     import netCDF4  # noqa: F401
     import xarray  # noqa: F401
     with contextlib.suppress(ImportError):
-        import distributed  # noqa: F401
+        import dask.distributed  # noqa: F401 - what xarray's writer imports (it imports distributed)
 
 
 def write_netcdf(ds, path, **kwargs) -> Path:

@@ -149,3 +149,35 @@ def test_chunk_longer_than_grace_is_abandoned(tmp_path):
     assert rc == 130 and r.latency < 2.0, (rc, r.latency)
     assert "0 of 1 chunks (0 of 2000 points) finished; nothing written" in r.err.decode()
     assert not os.path.exists(tmp_path / "f.nc")
+
+
+STOP_COST = r"""
+import json, sys
+import numpy as np
+from gearlib import executor, files
+seen = {}
+def chunk(points, state):
+    seen.update({m: m in sys.modules for m in ("xarray", "dask.array")})
+    return {"y": np.zeros(len(points))}
+r = executor.run(list(range(4)), chunk, outputs={"y": ((), float, np.nan)})
+import xarray as xr
+ds = xr.Dataset({"y": ("p", r.data["y"])}, attrs={"complete": 1})
+files.import_netcdf_writer()
+before = set(sys.modules)
+files.write_netcdf(ds, sys.argv[1])
+print(json.dumps({"seen": seen, "imported_by_the_write": sorted(set(sys.modules) - before)}))
+"""
+
+
+def test_a_stop_waits_for_no_import(tmp_path):
+    """What a stopped run needs after the stop is imported before its first chunk (docs/runs.md, "What a stop
+    costs"; on the AVX2 host these imports were 1.1 s of a 2.0 s stop): the chunk function already sees
+    xarray and the duck-array module it loads on its first Dataset (dask.array), and after
+    ``files.import_netcdf_writer`` (the CLI calls it before computing when --out is given) writing the
+    netCDF imports no module. In a fresh interpreter: this test process has imported everything already."""
+    out = subprocess.run([sys.executable, "-c", STOP_COST, str(tmp_path / "f.nc")], capture_output=True, text=True,
+                         timeout=120, env=ENV)
+    assert out.returncode == 0, out.stderr
+    r = __import__("json").loads(out.stdout)
+    assert r["seen"] == {"xarray": True, "dask.array": True}, r
+    assert r["imported_by_the_write"] == [], r
