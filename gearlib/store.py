@@ -56,7 +56,7 @@ ATTR = "gearlib"
 #: integration (kernels, engine and the model it reads) the chunk functions of the long runs and what they
 #: store: the adaptive transient's rule and the labels and impact codes (analysis), sweeps, maps, basins.
 NUMERIC_SOURCES = ("kernels/*.py", "engine.py", "model.py", "stiffness.py", "friction.py", "geometry.py",
-                   "analysis.py", "sweeps.py", "maps.py", "basins.py")
+                   "analysis/*.py", "sweeps.py", "maps.py", "basins.py")
 _CODEC_BYTES = 4  # the crc32c checksum zarr appends to every chunk file
 #: Largest block [bytes] of the widest output read at once from a store (``Store.lazy``).
 READ_BLOCK_BYTES = 32 << 20

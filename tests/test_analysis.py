@@ -55,12 +55,17 @@ def fake_response(poincare, x_min=0.2, x_max=2.0, status=0, b=1.0, Fk_min=0.0, F
 
 # ----------------------------------------------------------------------------------------- module shape
 def test_module_does_not_import_integrator_at_top_level():
-    tree = ast.parse(Path(A.__file__).read_text())
-    for node in tree.body:                                    # top-level statements only
-        if isinstance(node, ast.ImportFrom):
-            assert "integrate" not in (node.module or ""), "integrate must be imported lazily"
-        if isinstance(node, ast.Import):
-            assert not any("integrate" in a.name for a in node.names)
+    """No module of the analysis package imports the integrator, the engine or the kernels at its top."""
+    files = sorted(Path(A.__file__).parent.glob("*.py"))
+    assert len(files) >= 10
+    for f in files:
+        tree = ast.parse(f.read_text())
+        for node in tree.body:                                # top-level statements only
+            if isinstance(node, ast.ImportFrom):
+                mod = node.module or ""
+                assert not any(k in mod for k in ("integrate", "engine", "kernels")), (f.name, mod)
+            if isinstance(node, ast.Import):
+                assert not any("integrate" in a.name for a in node.names), f.name
     assert "integrator" in A.__doc__
 
 
@@ -440,20 +445,17 @@ def test_classify_reads_the_exponent_from_the_result():
 
 
 def test_analysis_never_imports_the_integrator():
-    """gearlib/analysis.py loaded on its own (not through the package) pulls in neither numba nor scipy's
-    integrators: it is a module of functions of results."""
-    code = ("import sys, importlib.util; spec = importlib.util.spec_from_file_location('a', "
-            f"{os.path.join(os.path.dirname(gearlib_analysis_file()), 'analysis.py')!r}); "
-            "m = importlib.util.module_from_spec(spec); sys.modules['a'] = m; spec.loader.exec_module(m); "
-            "print('numba' in sys.modules, 'scipy.integrate' in sys.modules)")
+    """The package gearlib/analysis imported on its own (gearlib's __init__ and the engine not run: a bare
+    parent package) pulls in neither numba nor scipy's integrators: it is a package of functions of results.
+    Its one compiled helper (``converged_period``, via kernels.convergence) is imported when first called."""
+    here = os.path.dirname(os.path.dirname(A.__file__))
+    code = ("import sys, types; g = types.ModuleType('gearlib'); "
+            f"g.__path__ = [{here!r}]; sys.modules['gearlib'] = g; "
+            "import gearlib.analysis as a; a.classify, a.sweep_labels, a.spectrum; "
+            "print('numba' in sys.modules, 'scipy.integrate' in sys.modules, 'gearlib.engine' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ["False", "False"]
-
-
-def gearlib_analysis_file():
-    import gearlib.analysis
-    return gearlib.analysis.__file__
+    assert out.stdout.split() == ["False", "False", "False"]
 
 
 # ----------------------------------------------------------------------------------------- sweep_labels
