@@ -74,7 +74,7 @@ from .analysis import classify, spectrum
 from .engine import largest_lyapunov
 from .integrate import simulate
 from .model import DAMPING_MODELS, PAPER_LOADS, paper_params
-from .plots import _tail, poincare_markersize
+from .plots.helpers import _tail, poincare_markersize
 from .friction import FRICTION_MODELS
 from .stiffness import STIFFNESS_MODELS
 from .validate import choice

@@ -1,0 +1,55 @@
+"""Matplotlib figures from gearlib results (the paper's figure types).
+
+Every plotting function takes results only (numpy arrays, a ``Response``-like object with the fields
+listed in ``docs/design.md``, or the ``xarray.Dataset`` of a sweep) and *returns* a
+:class:`matplotlib.figure.Figure`.  Nothing here calls ``plt.show`` or ``savefig``, touches pyplot's
+figure registry or changes global rcParams: figures are plain ``Figure`` objects with an Agg canvas,
+built inside a small local style context (:data:`STYLE`).  Use :func:`save` to write them to disk.
+
+One figure type per module, every name re-exported here (``gearlib.plots.bifurcation``):
+
+* ``style`` - :data:`STYLE`, :func:`style`, :data:`IMPACT_COLORS`, :data:`PARAM_SYMBOLS`, :func:`new_figure`,
+  :func:`save`
+* ``response`` - :func:`response_panels`, Figs. 8-17, 20-24, 29-39 (waveform, spectrum, phase + Poincare, load)
+* ``bifurcation`` - :func:`bifurcation`, Figs. 6, 18, 26, 28 (Poincare X versus a control parameter)
+* ``spectrum`` - :func:`spectrum_3d`, Figs. 7, 19, 27 (3-D waterfall of spectra)
+* ``sketches`` - :func:`stiffness_sketch`, Fig. 2 (pair and total mesh stiffness over the mesh cycle), and
+  :func:`backlash_sketch`, Fig. 3 (backlash function f(X))
+* ``overlays`` - :func:`dynamic_loads`, Fig. 25 (several dynamic-load curves), and :func:`waveform_comparison`,
+  Fig. 5 (overlaid time-domain waveforms)
+* ``parameter_map`` - :func:`parameter_map`, no paper figure; 2-D map of motion / impact categories
+* ``helpers`` - what the figure modules share (:func:`poincare_markersize`, the last periods of a record)
+
+The figures beyond the paper (branches, multipliers, basins, maps) are in ``gearlib.plots_beyond``.
+"""
+
+from __future__ import annotations
+
+from ..analysis import IMPACT_STATES
+from .bifurcation import bifurcation
+from .helpers import poincare_markersize
+from .overlays import dynamic_loads, waveform_comparison
+from .parameter_map import parameter_map
+from .response import response_panels
+from .sketches import backlash_sketch, stiffness_sketch
+from .spectrum import spectrum_3d
+from .style import IMPACT_COLORS, PARAM_SYMBOLS, STYLE, new_figure, save, style
+
+__all__ = [
+    "STYLE",
+    "IMPACT_STATES",
+    "IMPACT_COLORS",
+    "poincare_markersize",
+    "PARAM_SYMBOLS",
+    "style",
+    "new_figure",
+    "save",
+    "response_panels",
+    "bifurcation",
+    "spectrum_3d",
+    "stiffness_sketch",
+    "backlash_sketch",
+    "dynamic_loads",
+    "waveform_comparison",
+    "parameter_map",
+]
