@@ -79,23 +79,31 @@ sync: env ## bring every jupytext pair notebooks/NN_name.py <-> .ipynb in step (
 	$(VENV)/bin/jupytext --sync $(NOTEBOOKS)
 
 PYTEST_UNIT      := $(PY) -m pytest --durations=15 tests
+# nbval executes copies of the notebooks in build/nbval/notebooks/ (a kernel runs in its notebook's folder), so
+# that their reduced-resolution figures and reports go to build/nbval/figures/ and build/nbval/reports/ and
+# never over those of `make figures` in figures/ and reports/
+NBVAL_DIR        := build/nbval
+NBVAL_NOTEBOOKS  := $(patsubst notebooks/%,$(NBVAL_DIR)/notebooks/%,$(NOTEBOOKS))
+NBVAL_COPY       := rm -rf $(NBVAL_DIR) && mkdir -p $(NBVAL_DIR)/notebooks && cp $(NOTEBOOKS) $(NBVAL_DIR)/notebooks/
 PYTEST_NOTEBOOKS := GEARLIB_QUICK=1 $(PY) -m pytest --nbval-lax --nbval-current-env \
-                    --nbval-cell-timeout=$(NBVAL_TIMEOUT) -p no:cacheprovider $(NOTEBOOKS)
+                    --nbval-cell-timeout=$(NBVAL_TIMEOUT) -p no:cacheprovider $(NBVAL_NOTEBOOKS)
 
 # the numba kernels compiled first, their groups side by side (gearlib.precompile: two processes; the tests
 # and notebooks then load them from numba's cache instead of compiling them one after the other)
 COMPILE := $(PY) -m gearlib compile
 
-test: env ## unit tests (tests/) and notebooks via nbval at reduced resolution (GEARLIB_QUICK=1)
+test: env ## unit tests (tests/) and notebooks via nbval at reduced resolution (GEARLIB_QUICK=1, into build/nbval/)
 	$(call run,$(COMPILE))
 	$(call run,$(PYTEST_UNIT))
+	@$(NBVAL_COPY)
 	$(call run,$(PYTEST_NOTEBOOKS))
 
 test-unit: env ## unit tests only: pytest tests/
 	$(call run,$(COMPILE))
 	$(call run,$(PYTEST_UNIT))
 
-test-notebooks: env ## notebooks only: GEARLIB_QUICK=1 pytest --nbval-lax notebooks/*.ipynb
+test-notebooks: env ## notebooks only: GEARLIB_QUICK=1 pytest --nbval-lax on copies in build/nbval/notebooks/
+	@$(NBVAL_COPY)
 	$(call run,$(PYTEST_NOTEBOOKS))
 
 figures: env ## run the figure notebooks headless (papermill) -> build/notebooks/, figures/, reports/
