@@ -8,8 +8,6 @@ import numpy as np
 
 from .thresholds import LLE_CHAOS_FLOOR, LLE_CHAOS_THRESHOLD, LLE_CHAOS_Z, ZERO_ONE_SEED
 
-__all__ = ["zero_one_test", "chaos_bound"]
-
 
 def zero_one_test(poincare_X, n_c=100, seed=ZERO_ONE_SEED, ncut=None):
     """Gottwald-Melbourne 0-1 test for chaos, correlation method: K ~ 0 regular, K ~ 1 chaotic.

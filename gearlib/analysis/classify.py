@@ -12,8 +12,6 @@ from .impact import IMPACT_STATES, impact_state
 from .motion import Motion
 from .thresholds import K01_CHAOS_THRESHOLD, LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL
 
-__all__ = ["classify", "sweep_labels", "sweep_summary"]
-
 
 def classify(response, lle=None, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL,
              max_period=MAX_PERIOD, *, lle_error=None, multipliers=None):

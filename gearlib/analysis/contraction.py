@@ -10,8 +10,6 @@ import numpy as np
 from .thresholds import (CONTRACTION_FLOOR, CONTRACTION_MIN_CYCLES, CONTRACTION_MIN_POINTS,
                          CONTRACTION_SIGNIFICANCE, CONTRACTION_STEADINESS)
 
-__all__ = ["Contraction", "contraction", "contracting_lag"]
-
 
 class Contraction(NamedTuple):
     """Contraction(lag, rate, decay, sigma, points, contracting): the geometric fit of the lag differences of

@@ -13,8 +13,6 @@ from .period import detect_period
 from .thresholds import (K01_CHAOS_THRESHOLD, LLE_CHAOS_FLOOR, LLE_CHAOS_THRESHOLD, MAX_PERIOD, PERIOD_RTOL,
                          PERIOD_RTOL_LOOSE)
 
-__all__ = ["decision", "decide"]
-
 
 def decision(points, lle, lle_threshold=LLE_CHAOS_THRESHOLD, period_rtol=PERIOD_RTOL, max_period=MAX_PERIOD,
              k01=True, *, lle_error=math.nan, multipliers=None) -> Decision:

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["IMPACT_STATES", "IMPACT_TEXT", "impact_state", "impact_codes", "impact_names"]
-
 
 IMPACT_STATES = ("none", "single-sided", "double-sided")
 #: The impact states as figure titles and printed lines say them.

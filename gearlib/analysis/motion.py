@@ -10,8 +10,6 @@ import numpy as np
 
 from .impact import IMPACT_STATES
 
-__all__ = ["MOTION_KINDS", "motion_label", "Motion", "Decision", "unresolved"]
-
 
 MOTION_KINDS = ("periodic", "quasi-periodic", "chaotic", "diverged")
 

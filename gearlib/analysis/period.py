@@ -6,8 +6,6 @@ import numpy as np
 
 from .thresholds import CONVERGED_RTOL, CONVERGED_WINDOW, MAX_PERIOD, PERIOD_RTOL
 
-__all__ = ["n_distinct", "detect_period", "converged_period"]
-
 
 def n_distinct(points, rtol=1e-4) -> int:
     """n_distinct(points, rtol=1e-4) -> int: number of distinct rows of ``points`` (n, d), two rows being

@@ -5,8 +5,6 @@ import math
 
 import numpy as np
 
-__all__ = ["poincare_section"]
-
 
 def poincare_section(tau, X, V, Omega, phase=0.0):
     """Strobe (X, V) at tau_n = (2*pi*n + phase)/Omega for every integer n inside [tau[0], tau[-1]].

@@ -6,8 +6,6 @@ import math
 
 import numpy as np
 
-__all__ = ["spectrum", "spectrum_3d"]
-
 
 def _window(name, n):
     if name is None or name in ("boxcar", "rect", "rectangular", "none"):

@@ -49,13 +49,6 @@ Why each value
     1e-10/(1 - |rho|) for a contraction rho per n periods, below the labelling tolerance unless
     |rho| > 0.9999, i.e. unless the orbit would not have converged in thousands of periods anyway.
 """
-__all__ = [
-    "LLE_CHAOS_THRESHOLD", "LLE_CHAOS_FLOOR", "LLE_CHAOS_Z", "LLE_DEFAULT_ERROR", "PERIOD_RTOL",
-    "PERIOD_RTOL_LOOSE", "K01_CHAOS_THRESHOLD", "MAX_PERIOD", "CONTRACTION_SIGNIFICANCE",
-    "CONTRACTION_STEADINESS", "CONTRACTION_MIN_POINTS", "CONTRACTION_FLOOR", "CONTRACTION_MIN_CYCLES",
-    "ZERO_ONE_SEED", "CONVERGED_RTOL", "CONVERGED_WINDOW",
-]
-
 
 LLE_CHAOS_THRESHOLD = 0.01      # per unit dimensionless time tau (a single estimate, error unknown)
 LLE_CHAOS_FLOOR = 0.002         # chaos bound with a measured error: floor + Z * error

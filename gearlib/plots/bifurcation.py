@@ -11,8 +11,6 @@ from ..analysis import IMPACT_STATES
 from .style import IMPACT_COLORS, _LINE, _figure_axes, style
 from .helpers import _backlash_of, _canonical_impact, _symbol
 
-__all__ = ["bifurcation"]
-
 
 def _bifurcation_data(data, param):
     """-> (param_name, values (n,), P (n, m), ds or None)."""

@@ -10,8 +10,6 @@ from .. import analysis as _analysis
 from ..analysis import IMPACT_STATES
 from .style import PARAM_SYMBOLS
 
-__all__ = ["poincare_markersize"]
-
 
 def _symbol(param) -> str:
     if param is None:

@@ -9,8 +9,6 @@ import numpy as np
 from .style import _ZERO, _figure_axes, style
 from .helpers import _omega_of, _tail
 
-__all__ = ["dynamic_loads", "waveform_comparison"]
-
 
 _OVERLAY_STYLES = [
     dict(color="#1a1a1a", ls="-"),

@@ -10,8 +10,6 @@ from ..analysis import IMPACT_STATES
 from .style import IMPACT_COLORS, _figure_axes, style
 from .helpers import _symbol
 
-__all__ = ["parameter_map"]
-
 
 def _edges(c):
     c = np.asarray(c, dtype=float)

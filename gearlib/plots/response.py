@@ -9,8 +9,6 @@ from .. import analysis as _analysis
 from .style import _LINE, _POINCARE, _ZERO, new_figure, style
 from .helpers import _omega_of, _panel_label, _tail, poincare_markersize
 
-__all__ = ["response_panels"]
-
 
 def response_panels(response, title=None, n_periods_wave=None, fmax=3.0, figsize=(7.2, 5.2),
                     spectrum=None):

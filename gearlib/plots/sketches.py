@@ -7,8 +7,6 @@ import numpy as np
 
 from .style import _LINE, _ZERO, _figure_axes, new_figure, style
 
-__all__ = ["backlash_sketch", "stiffness_sketch"]
-
 
 def stiffness_sketch(u, pair_k, mesh_k=None, labels=None, figsize=(6.4, 3.0), ax=None):
     """``stiffness_sketch(u, pair_k, mesh_k=None, labels=None, figsize=(6.4, 3.0), ax=None)

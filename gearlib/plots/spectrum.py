@@ -8,8 +8,6 @@ import matplotlib as mpl
 from .style import new_figure, style
 from .helpers import _symbol
 
-__all__ = ["spectrum_3d"]
-
 
 def spectrum_3d(values, freqs, amplitude, param="Omega", fmax=3.0, max_lines=150, cmap="viridis",
                 figsize=(6.4, 4.8), elev=24.0, azim=-58.0, linewidth=0.45):

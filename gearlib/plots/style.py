@@ -11,8 +11,6 @@ from matplotlib.figure import Figure
 
 from .. import files
 
-__all__ = ["IMPACT_COLORS", "PARAM_SYMBOLS", "STYLE", "new_figure", "save", "style"]
-
 
 #: rcParams applied (locally, via :func:`style`) while a figure is built and saved.
 STYLE = {
