@@ -32,7 +32,9 @@ def test_import_from_elsewhere_changes_nothing_and_stays_light(tmp_path):
     assert r["env_changed"] == []
     assert r["heavy"] == []
     assert r["file"].endswith(os.path.join("gearlib", "__init__.py"))
-    # the lazily imported parts still work
+    # the lazily imported parts still work (with the CPU features the kernels were cached with: without them an
+    # AVX-512 host compiles them again, 20 s)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     out = subprocess.run([sys.executable, "-c", "import gearlib as gl; r = gl.simulate(gl.paper_params('light', "
                           "Omega=0.5), 5, 2, method='reference'); ds = gl.sweep(gl.paper_params('light'), 'Omega', "
                           "[0.5, 0.6], transient=5, periods=2, progress=False); print(r.status, ds.sizes['Omega'])"],
