@@ -20,12 +20,16 @@ CHUNK = 128
 #: it pads a chunk to a multiple of 16 with copies of its last point).
 CHUNK_LANES = 16
 
+#: Fewest points per chunk: a step of a chunk of up to 32 points costs the same time, the latency of one RK4
+#: step's dependent chain (docs/engine.md section 1, "Chunks and lanes"), so smaller chunks only add steps.
+CHUNK_MIN = 32
+
 
 def chunk_size(P, threads):
     """Points per chunk of the parallel sweep kernel.
 
     Enough chunks for every thread (four each: the engine hands them out one at a time, so a thread that got
-    cheap chunks takes more), at most CHUNK, a multiple of CHUNK_LANES.
+    cheap chunks takes more), at least CHUNK_MIN and at most CHUNK, a multiple of CHUNK_LANES.
 
     Parameters
     ----------
@@ -41,7 +45,7 @@ def chunk_size(P, threads):
     """
     c = -(-P // max(1, 4 * threads))
     c = -(-c // CHUNK_LANES) * CHUNK_LANES
-    return int(min(CHUNK, max(CHUNK_LANES, c)))
+    return int(min(CHUNK, max(CHUNK_MIN, c)))
 
 
 #: Offset [mesh periods] used to take a coefficient just after / before a breakpoint.

@@ -229,11 +229,14 @@ def test_padded_chunks_and_threads_do_not_change_bits():
 
 def test_chunk_sizes_are_whole_vector_blocks():
     from gearlib.kernels import CHUNK, chunk_size
-    for P in (1, 7, 16, 27, 100, 1000, 10**5):
+    from gearlib.kernels.grid import CHUNK_MIN
+    assert CHUNK_MIN == 32  # below 32 points a chunk's step costs the same time (docs/engine.md section 1)
+    for P in (1, 7, 16, 27, 41, 100, 1000, 10**5):
         for threads in (1, 2, 8):
             c = chunk_size(P, threads)
-            assert c % 16 == 0 and 16 <= c <= CHUNK
-            assert math.ceil(P / c) >= min(math.ceil(P / 16), 2 * threads) or c == CHUNK
+            assert c % 16 == 0 and CHUNK_MIN <= c <= CHUNK
+            # every thread gets work where there are enough points for chunks of CHUNK_MIN
+            assert math.ceil(P / c) >= min(math.ceil(P / CHUNK_MIN), 2 * threads) or c == CHUNK
 
 
 @pytest.mark.slow
