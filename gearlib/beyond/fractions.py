@@ -34,12 +34,13 @@ import numpy as np
 import xarray as xr
 
 from ..analysis import MOTION_KINDS, impact_names, motion_label
+from ..engine.accuracy import solver_steps, steps_for_tol
 from ..engine.points import Points
 from ..engine.settings import STEPS_PER_PERIOD
 from ..kernels import DIVERGENCE_LIMIT
 from ..model.params import FLOAT_FIELDS, Params
 from ..runs import executor as _executor
-from ..runs.sweeps import cost_per_point, params_attrs
+from ..runs.sweeps import accuracy_attrs, cost_per_point, params_attrs
 from .._validate import choice, integer, number, numbers
 from .attractors import Known, _set_of, _state_sets, _unsettled, describe, group, recheck, same_orbits, settle
 from .matching import match
@@ -120,9 +121,10 @@ def _branch_seeds(branches, name, values) -> tuple:
     return X, V, ids
 
 
-def _outputs(samples, periods):
+def _outputs(samples, periods, tol=None):
     A, R = MAX_ATTRACTORS, int(periods)
-    return {"n_attractors": ((), np.int64, -1), "assigned": ((samples,), np.int64, -3),
+    extra = {} if tol is None else {"steps_per_period": ((), np.int64, 0), "error_estimate": ((), np.float64, np.nan)}
+    return {**extra, "n_attractors": ((), np.int64, -1), "assigned": ((samples,), np.int64, -3),
             "stopped": ((samples,), np.int64, -1), "reason": ((samples,), np.int64, -1),
             "integrated": ((), np.int64, 0), "rest": ((), np.int64, -3),
             "kind": ((A,), np.int64, -1), "period": ((A,), np.int64, 0), "impact": ((A,), np.int64, -1),
@@ -132,8 +134,11 @@ def _outputs(samples, periods):
             "branch": ((A,), np.int64, -1)}
 
 
-def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods, steps_per_period) -> dict:
-    """The attractors and fractions at one value (the steps of the module docstring)."""
+def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods, steps_per_period,
+               tol=None) -> dict:
+    """The attractors and fractions at one value (the steps of the module docstring); with ``tol`` the value
+    runs at one step count, the largest ``engine.accuracy.steps_for_tol`` picks for its probe states (the rest
+    state, the seeds and the first PROBE_SAMPLES samples), as ``basins`` does for its grid."""
     A, N = MAX_ATTRACTORS, len(x0)
     bok = np.isfinite(bX) & np.isfinite(bV)
     bX, bV, bid = bX[bok], bV[bok], bid[bok]
@@ -144,6 +149,10 @@ def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods
     def at(m):
         return Points.of(base, **{name: np.full(m, value)})
 
+    chosen = None
+    if tol is not None:
+        chosen = steps_for_tol(at(n_pr), px, pv, tol)
+        steps_per_period = int(chosen["steps_per_period"].max())
     r0 = settle(at(n_pr), px, pv, None, budget=transient, periods=periods, steps_per_period=steps_per_period)
     s0, p0, _ = _state_sets(r0)
     i0, g0 = group(s0, p0)
@@ -167,7 +176,11 @@ def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods
     keep = [j for j in range(K) if target[j] == j]
     d = {key: (v[keep] if isinstance(v, np.ndarray) else v) for key, v in d.items()}
     n_att, K = kept.size, len(keep)
-    out = {k: np.full(shape if shape else (), fill, dt) for k, (shape, dt, fill) in _outputs(N, periods).items()}
+    out = {k: np.full(shape if shape else (), fill, dt) for k, (shape, dt, fill) in _outputs(N, periods, tol).items()}
+    if chosen is not None:
+        e = chosen["error_estimate"]
+        out["steps_per_period"] = steps_per_period
+        out["error_estimate"] = float(e[np.isfinite(e)].max()) if np.isfinite(e).any() else np.inf
     for k in range(K):
         rec = np.column_stack([d["record_X"][k], d["record_V"][k]])
         p, s = _set_of(rec)
@@ -202,7 +215,7 @@ def _next_seeds(point, n):
 
 
 def _fractions_chunk(points, state, *, name, x0, v0, transient, periods, steps_per_period, branch_X, branch_V,
-                     branch_id):
+                     branch_id, tol=None):
     """Consecutive values of a fraction diagram (``executor.run``, order "forward"): each value from the seeds
     of the one before (``state``: the first value's seeds)."""
     seeds = np.asarray(state, float).reshape(-1, 2)
@@ -210,7 +223,7 @@ def _fractions_chunk(points, state, *, name, x0, v0, transient, periods, steps_p
     for i in range(len(points)):
         value = float(points.field(name)[i])
         row = _one_value(points.base, name, value, seeds, branch_X[i], branch_V[i], branch_id[i], x0, v0,
-                         transient, periods, steps_per_period)
+                         transient, periods, steps_per_period, tol)
         rows.append(row)
         seeds = _next_seeds(row["point"], row["n_attractors"])
     return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
@@ -223,8 +236,8 @@ def _carry(res, **kwargs):
 
 def fractions(params: Params, name: str, values, samples: int = FRACTION_SAMPLES, box=((-3.0, 3.0), (-3.0, 3.0)),
               seed: int = 0, *, transient: int = BASIN_TRANSIENT, periods: int = BASIN_PERIODS,
-              steps_per_period: int = STEPS_PER_PERIOD, branches=None, store=None, scheduler=None, chunk=None,
-              progress=None) -> xr.Dataset:
+              steps_per_period: int | None = None, branches=None, store=None, scheduler=None, chunk=None,
+              progress=None, tol=None) -> xr.Dataset:
     """The basin fractions of the attractors along a parameter, matched from value to value.
 
     Along ``name`` = ``values``, the other parameters from ``params``: at every value the same ``samples``
@@ -252,8 +265,8 @@ def fractions(params: Params, name: str, values, samples: int = FRACTION_SAMPLES
         (``beyond.settings.BASIN_TRANSIENT``).
     periods : int, default 200
         Poincare points recorded (``beyond.settings.BASIN_PERIODS``).
-    steps_per_period : int, default 256
-        RK4 steps per mesh period.
+    steps_per_period : int, optional
+        RK4 steps per mesh period (default 256, ``STEPS_PER_PERIOD``; not with ``tol``).
     branches : list of continuation.Branch, optional
         Branches continued in ``name`` whose stable orbits seed every value and link the attractors they
         reach.
@@ -265,6 +278,12 @@ def fractions(params: Params, name: str, values, samples: int = FRACTION_SAMPLES
         Values per chunk.
     progress : bool, optional
         As in ``sweeps.sweep``.
+    tol : float, optional
+        Instead of ``steps_per_period`` (not both): every value runs at one step count, the largest that
+        ``engine.accuracy.steps_for_tol`` picks for its probe states (a final-state error of at most ``tol``
+        relative to the orbit's size); the variables ``steps_per_period`` and ``error_estimate`` (the largest
+        finite estimate of the probes at that count) on ``name`` and the attributes ``tol``, ``tol_steps``,
+        ``error_estimate_max`` say so, as in ``sweeps.sweep``.
 
     Returns
     -------
@@ -305,18 +324,20 @@ def fractions(params: Params, name: str, values, samples: int = FRACTION_SAMPLES
     x0, v0 = sample_states(box, samples, seed)
     transient = integer("transient", transient, 0, 10**7)
     periods = integer("periods", periods, 8, 10**6)
+    steps_per_period, tol = solver_steps(steps_per_period, tol)
     bX, bV, bid = _branch_seeds(branches, name, values)
     pts = Points.of(params, **{name: values})
-    kwargs = dict(name=name, x0=x0, v0=v0, transient=transient, periods=periods, steps_per_period=steps_per_period)
+    kwargs = dict(name=name, x0=x0, v0=v0, transient=transient, periods=periods, steps_per_period=steps_per_period,
+                  **({"tol": tol} if tol is not None else {}))
     box_l = [[float(b) for b in r] for r in box]
     arguments = dict(params={k: v for k, v in params.as_dict().items() if k != name}, name=name, samples=samples,
                      seed=int(seed), box=box_l, transient=transient, periods=periods,
-                     steps_per_period=steps_per_period,
+                     steps_per_period=steps_per_period, **({"tol": tol} if tol is not None else {}),
                      branches=[[float(v) for v in b.values] + [int(b.period)] for b in (branches or ())])
-    cost = cost_per_point(COST_PERIODS, 0, steps_per_period) * (samples + PROBE_SAMPLES + 1)
+    cost = cost_per_point(COST_PERIODS, 0, steps_per_period or STEPS_PER_PERIOD) * (samples + PROBE_SAMPLES + 1)
     build = lambda run: _dataset(params, name, values, x0, v0, run, kwargs, box_l, seed)  # noqa: E731
     try:
-        run = _executor.run(pts, _fractions_chunk, outputs=_outputs(samples, periods), kwargs=kwargs,
+        run = _executor.run(pts, _fractions_chunk, outputs=_outputs(samples, periods, tol), kwargs=kwargs,
                             per_point={"branch_X": bX, "branch_V": bV, "branch_id": bid}, order="forward",
                             state=np.zeros((0, 2)), carry=_carry, chunk=chunk, cost_s=cost, batched=False,
                             store=store, kind="fractions", arguments=arguments, inputs={name: values},
@@ -393,10 +414,15 @@ def _dataset(params, name, values, x0, v0, run, settings, box, seed):
     ds.attrs = params_attrs(params)
     ds.attrs.update(name=name, samples=N, seed=int(seed), box_X=list(box[0]), box_V=list(box[1]),
                     transient=settings["transient"], periods=settings["periods"],
-                    steps_per_period=settings["steps_per_period"],
+                    **({"steps_per_period": settings["steps_per_period"]} if settings.get("tol") is None else {}),
                     integrated_periods=int(d["integrated"].sum()), complete=int(run.complete),
                     stderr="binomial: sqrt(fraction (1 - fraction) / samples)")
     ds["lle"].attrs["units"] = "per unit dimensionless time tau"
+    tol = settings.get("tol")
+    if tol is not None:
+        ds["steps_per_period"] = (name, d["steps_per_period"])
+        ds["error_estimate"] = (name, d["error_estimate"])
+        ds.attrs.update(accuracy_attrs(None, params, None, tol, d["steps_per_period"], d["error_estimate"]))
     return ds
 
 

@@ -21,7 +21,8 @@ def _run(args) -> int:
 
     def compute():
         return fractions(p, args.param, values, samples=args.samples, box=(args.x_range, args.v_range),
-                         seed=args.seed, transient=args.transient, periods=args.periods, store=args.store,
+                         seed=args.seed, transient=args.transient, periods=args.periods, tol=args.tol,
+                         store=args.store,
                          scheduler=args.scheduler, chunk=args.chunk, progress=not args.quiet)
 
     def report(ds):
@@ -69,7 +70,7 @@ def register(subparsers) -> None:
                    help="initial X range (default -3 3)")
     p.add_argument("--v-range", type=float, nargs=2, default=(-3.0, 3.0), metavar=("LO", "HI"),
                    help="initial dX/dtau range (default -3 3)")
-    add_solver_options(p, transient=BASIN_TRANSIENT, periods=BASIN_PERIODS, steps=None, auto=False)
+    add_solver_options(p, transient=BASIN_TRANSIENT, periods=BASIN_PERIODS, steps=None, auto=False, tol=True)
     add_run_options(p, "fractions")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)

@@ -53,8 +53,8 @@ def _run(args) -> int:
     if len(ranges) != 1:
         raise CLIError("give one of --backlash-um, --torque-Nm as a range start:stop:num (the second axis) and the "
                        f"other as one value (or leave it to the gear file); got {len(ranges)} ranges")
-    if args.max_kv <= 0:
-        raise CLIError(f"--max-kv={args.max_kv!r} is out of range, allowed: a number > 0")
+    if not (0 < args.max_kv < float("inf")):   # also NaN: no cell would be safe
+        raise CLIError(f"--max-kv={args.max_kv!r} is out of range, allowed: a finite number > 0")
     if args.chunk is not None and args.chunk < 1:
         raise CLIError(f"--chunk={args.chunk} is out of range, allowed: an integer >= 1")
     import argparse
@@ -69,7 +69,7 @@ def _run(args) -> int:
     def compute():
         return operating.operating_map(_values(args.rpm), params=p, transient=args.transient, periods=args.periods,
                                        lle_transient=args.lle_transient, lle_periods=args.lle_periods,
-                                       store=args.store, scheduler=args.scheduler, chunk=args.chunk,
+                                       tol=args.tol, store=args.store, scheduler=args.scheduler, chunk=args.chunk,
                                        progress=not args.quiet, **axis)
 
     def report(ds):
@@ -128,7 +128,7 @@ def register(subparsers) -> None:
                    help="pinion torque [N m]: a range (the second axis) or one value (default: the gear file's)")
     p.add_argument("--max-kv", type=float, default=MAX_KV,
                    help=f"a safe cell's dynamic factor is below this (default {MAX_KV})")
-    add_solver_options(p, steps=None)
+    add_solver_options(p, steps=None, tol=True)
     p.add_argument("--lle-transient", type=int, default=LLE_TRANSIENT,
                    help=f"Lyapunov transient periods of non-periodic cells (default {LLE_TRANSIENT}, as state)")
     p.add_argument("--lle-periods", type=int, default=LLE_PERIODS,

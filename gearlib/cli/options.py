@@ -356,8 +356,12 @@ def add_solver_options(p, *, transient=TRANSIENT, periods=PERIODS, steps=STEPS_P
                             "period the classifier looks for, labels are unreliable)")
     g = p.add_mutually_exclusive_group() if tol else p
     if steps is not None:
-        g.add_argument("--steps", type=int, default=steps,
+        # beside --tol the default is None and ``steps_arg`` fills it in: argparse lets two exclusive options
+        # through when one's value is its default object (`--steps 256 --tol 1e-6`: int('256') is 256)
+        g.add_argument("--steps", type=int, default=None if tol else steps,
                        help=f"RK4 steps per mesh period, at least (more at small Omega; default {steps})")
+        if tol:
+            p.set_defaults(steps_default=steps)
     if tol:
         lo, hi = TOL_RANGE
         g.add_argument("--tol", type=float, metavar="TOL",
@@ -381,7 +385,10 @@ def steps_arg(args) -> dict:
         {"steps_per_period": ..., "tol": ...}.
     """
     tol = getattr(args, "tol", None)
-    return {"steps_per_period": None if tol is not None else getattr(args, "steps", None), "tol": tol}
+    steps = getattr(args, "steps", None)
+    if steps is None:
+        steps = getattr(args, "steps_default", None)
+    return {"steps_per_period": None if tol is not None else steps, "tol": tol}
 
 
 def refuse_fixed(args, *names) -> None:

@@ -136,10 +136,29 @@ def test_sample_states_are_common_random_numbers():
     assert -3 <= a[0].min() and a[0].max() <= 3 and not np.array_equal(a[0], sample_states(BOX, 50, 8)[0])
 
 
+def test_tol_runs_each_value_at_the_steps_its_probes_need():
+    """``tol=``: each value at the largest step count its probe states need; the same bits as that count given
+    as ``steps_per_period``; the count and the estimate recorded; below the tolerance."""
+    values = [1.95, 2.1]
+    a = fractions(LIGHT, "Omega", values, samples=40, tol=1e-4, progress=False)
+    S = a.steps_per_period.values
+    assert a.attrs["tol"] == 1e-4 and "steps_per_period" not in a.attrs and np.all(S >= 64)
+    assert np.all(a.error_estimate.values <= 1e-4)
+    assert a.attrs["tol_steps"] == ", ".join(f"{v}: {c}" for v, c in zip(*np.unique(S, return_counts=True)))
+    # both values take one count here (64), so the diagram at that count is the same, id for id
+    assert np.all(S == S[0])
+    b = fractions(LIGHT, "Omega", values, samples=40, steps_per_period=int(S[0]), progress=False)
+    for v in ("fraction", "reached", "stopped", "point_X", "point_V", "integrated", "from_rest"):
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    tight = fractions(LIGHT, "Omega", values, samples=40, tol=1e-9, progress=False)
+    assert np.all(tight.steps_per_period.values > S)   # a tighter tolerance takes more steps
+
+
 @pytest.mark.parametrize("kw, field", [({"name": "mu"}, "name"), ({"samples": 0}, "samples"),
                                        ({"box": ((1.0, 1.0), (0.0, 1.0))}, "box X"), ({"box": 3}, "box"),
                                        ({"values": [-1.0]}, "Omega"), ({"values": []}, "Omega"),
-                                       ({"seed": -1}, "seed")])
+                                       ({"seed": -1}, "seed"), ({"tol": 0.0}, "tol"),
+                                       ({"tol": 1e-6, "steps_per_period": 128}, "both")])
 def test_bad_input(kw, field):
     args = dict(name="Omega", values=[2.1]) | kw
     name, values = args.pop("name"), args.pop("values")

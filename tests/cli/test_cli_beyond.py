@@ -93,6 +93,16 @@ def test_fractions_json_keys_and_netcdf(capsys, tmp_path):
     assert fraction_report(xr.open_dataset(f)) == out
 
 
+def test_fractions_tol_writes_the_chosen_steps(capsys, tmp_path):
+    f = tmp_path / "f.nc"
+    out = _json(capsys, "fractions", "--param", "Omega", "--start", "2.08", "--stop", "2.12", "--num", "2",
+                "--samples", "16", "--tol", "1e-4", "--out", str(f), "--json", "--quiet")
+    assert len(out["values"]) == 2
+    with xr.open_dataset(f) as ds:
+        assert ds.attrs["tol"] == 1e-4 and ds.steps_per_period.dims == ("Omega",)
+        assert np.all(ds.error_estimate.values <= 1e-4)
+
+
 @pytest.mark.slow
 @pytest.mark.subprocess
 def test_fractions_command_of_the_issue():

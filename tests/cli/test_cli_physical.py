@@ -122,6 +122,16 @@ def test_operating_map_json(tmp_path, capsys):
     assert rep2["backlash_um"] == pytest.approx(60.0, rel=1e-14) and rep2["max_kv"] == 1.2
 
 
+def test_operating_map_with_tol_records_the_chosen_steps(tmp_path, capsys):
+    out = tmp_path / "m.nc"
+    rep = _json(capsys, "operating-map", "--gear", STAGE, "--rpm", "1000:5000:3", "--backlash-um", "20:100:2",
+                "--torque-Nm", "300", "--tol", "1e-4", "--out", str(out), "--json", "--quiet", *SHORT)
+    assert rep["cells"] == 6
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["tol"] == 1e-4 and ds.steps_per_period.shape == (3, 2)
+        assert np.all(ds.error_estimate.values <= 1e-4) and np.all(ds.steps_per_period.values >= 64)
+
+
 def test_operating_map_text(capsys):
     assert main(["operating-map", "--rpm", "20000:40000:2", "--backlash-um", "10:30:2", "--torque-Nm", "70",
                  "--quiet", *SHORT]) == 0
@@ -135,6 +145,8 @@ def test_operating_map_text(capsys):
     (["--rpm", "1000:2000:2", "--backlash-um", "20"], "got 0 ranges"),
     (["--rpm", "1000:2000:1", "--backlash-um", "20:40:2"], "start:stop:num with num >= 2"),
     (["--rpm", "1000:2000:2", "--backlash-um", "20:40:2", "--max-kv", "0"], "--max-kv=0.0"),
+    (["--rpm", "1000:2000:2", "--backlash-um", "20:40:2", "--max-kv", "nan"], "--max-kv=nan"),
+    (["--rpm", "1000:2000:2", "--backlash-um", "20:40:2", "--max-kv", "inf"], "--max-kv=inf"),
     (["--rpm", "1000:2000:2", "--backlash-um", "20:40:2", "--error-um", "2", "--Fa", "0.2"], "--error-um and --Fa"),
 ])
 def test_operating_map_bad_options(capsys, argv, needle):

@@ -104,7 +104,11 @@ def test_sweep_on_dask_client_equals_local():
 
 @pytest.mark.parametrize("args", [["state", "--tol", "1e-6", "--steps", "64"],
                                   ["sweep", "--param", "Omega", "--start", "1", "--stop", "2", "--tol", "1e-6",
-                                   "--steps", "128"]])
+                                   "--steps", "128"],
+                                  # the default's value: argparse let it through beside --tol when it was the default
+                                  ["state", "--steps", "256", "--tol", "1e-6"],
+                                  ["sweep", "--param", "Omega", "--start", "1", "--stop", "2", "--steps", "256",
+                                   "--tol", "1e-6"]])
 def test_tol_and_steps_together_are_one_error_line(args, capsys):
     from gearlib.cli import main
 
