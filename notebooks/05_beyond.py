@@ -275,6 +275,12 @@ for om in (2.1, 1.82):
 # 0.36 < b < 0.53 (statement B13): stable only up to its period doubling at b = 0.452, one attractor at
 # every value of the window (docs/identification.md, "The unexplained statements"); black dots: the
 # attractor the rest state reaches.
+#
+# The fraction diagrams run at 256 steps per period, not with `tol` (`basins.fractions(..., tol=)`): measured
+# on the Zen 5 host (2026-12-24), `tol` = 1e-4 took 26.8 s instead of 30.2 s for the three diagrams, with the
+# fractions equal at 177 of the 183 values, but at b = 0.5775 it ran at 128 steps and called every start P20
+# where 256 steps call 93.5 % of them quasi-periodic (a long orbit near its bifurcation, whose label the step
+# count decides), which changes the figure for an 11 % gain.
 
 # %%
 fraction_cases = {"light_Omega": (light, "Omega", (1.6, 2.2)), "heavy_Omega": (paper_params("heavy"), "Omega", (1.6, 2.2)),
