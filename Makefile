@@ -44,11 +44,11 @@ export MPLBACKEND := Agg
 export NPY_DISABLE_CPU_FEATURES := X86_V4 AVX512_ICL AVX512_SPR
 # NUMBA_CPU_FEATURES=<host features>,-prefer-256-bit on AVX-512 hosts (nothing elsewhere), for the commands
 # below; expanded when a recipe runs, i.e. after `make env` has built .venv
-WIDE_PY := import llvmlite.binding as ll; f = ll.get_host_cpu_features().flatten(); \
-    print('NUMBA_CPU_FEATURES=' + f + ',-prefer-256-bit' if '+avx512f' in f.split(',') else '')
-WIDE     = $(if $(filter 1,$(WIDE_VECTORS)),$(shell $(PY) -c "$(WIDE_PY)" 2>/dev/null))
+# (gearlib/_environment.py, the rule the command line and tests/conftest.py apply too; WIDE_VECTORS=0 passes
+# GEARLIB_WIDE_VECTORS=0 on, so that a `python -m gearlib` the tests start keeps numba's default as well)
+WIDE     = $(if $(filter 1,$(WIDE_VECTORS)),$(shell $(PY) -m gearlib._environment 2>/dev/null),GEARLIB_WIDE_VECTORS=0)
 # $(call run,command): print the command, run it with the wide-vector setting
-run      = @echo '$(1)$(if $(WIDE),  [wide vectors],)'; $(WIDE) $(1)
+run      = @echo '$(1)$(if $(filter NUMBA%,$(WIDE)),  [wide vectors],)'; $(WIDE) $(1)
 
 NOTEBOOKS        := $(sort $(wildcard notebooks/*.ipynb))
 FIGURE_NOTEBOOKS := $(sort $(filter-out notebooks/00_%,$(wildcard notebooks/[0-9][0-9]_*.ipynb)))

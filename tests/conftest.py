@@ -13,9 +13,12 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 # them on, an AVX-512 host computes the coefficient tables with other last bits and the pinned and
 # bit-identity tests see other trajectories. A bare `pytest` gets the same environment here, before numpy is
 # first imported (it reads the variable then); the subprocesses of the tests inherit it.
-NPY_FEATURES_OFF = "X86_V4 AVX512_ICL AVX512_SPR"
-if "numpy" not in sys.modules:
-    os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", NPY_FEATURES_OFF)
+# The same for numba's wide vectors on an AVX-512 host (the kernels then load from the cache `make` compiled).
+# One rule for the Makefile, this file and the command line: gearlib._environment (it imports neither).
+from gearlib import _environment  # noqa: E402
+
+_environment.apply_numpy()
+_environment.apply_numba()
 
 import matplotlib  # noqa: E402
 

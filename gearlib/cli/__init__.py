@@ -146,6 +146,9 @@ def _stdout_failed(exc) -> int:
 def main(argv=None) -> int:
     """Parse the arguments, run the subcommand and return its exit status.
 
+    A process that has not imported numpy or numba yet (``python -m gearlib``) first gets the environment of
+    ``make`` where it is not set (``gearlib._environment``: numpy's AVX-512 paths off, numba's wide vectors on
+    an AVX-512 host), so its results have the bits, and its kernels the cache, of ``make``'s runs.
     Argument and value errors print ``error: <message>`` (one line) on stderr and return 2; a Python warning
     raised while the subcommand runs is one line ``warning: <message>``; output that cannot be written to
     stdout (``> /dev/full``) is one ``error:`` line and status 1; Ctrl-C in a subcommand without a long-run
@@ -162,12 +165,16 @@ def main(argv=None) -> int:
         The exit status.
     """
     honour_sigint()
+    from .. import _environment
+
+    _environment.apply_numpy()   # before the parser imports numpy: the bits of `make` (docs/design.md)
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
         if getattr(args, "func", None) is None:
             parser.print_help(sys.stderr)
             return 2
+        _environment.apply_numba()   # before a subcommand imports numba: make's vectors and kernel cache
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning
             code = int(args.func(args) or 0)

@@ -11,8 +11,9 @@ import gearlib
 
 PKG = Path(gearlib.__file__).resolve().parent
 #: The packages in dependency order (docs/design.md): a module may import from its own package and the ones
-#: before it. ``_validate`` is the shared foundation (one clear error per bad value).
-ORDER = ("_validate", "model", "kernels", "analysis", "engine", "runs", "beyond", "scorecard", "plots", "explore",
+#: before it. ``_environment`` (the process environment of the programs, importing nothing) and ``_validate``
+#: (one clear error per bad value) are the shared foundation.
+ORDER = ("_environment", "_validate", "model", "kernels", "analysis", "engine", "runs", "beyond", "scorecard", "plots", "explore",
          "bench", "cli")
 
 
