@@ -10,9 +10,7 @@ import numpy as np
 from numba import njit, prange
 
 from ...kernels import DIVERGENCE_LIMIT
-from ...model.equation import coefficients
-from ..points import _template, groups
-from ._common import _empty, _point_fields, _prepare
+from ._common import _uniform_grid_run
 
 
 @njit(cache=True, parallel=True)
@@ -108,24 +106,5 @@ def plain_rk4(points, x0, v0, *, transient: int, periods: int, steps_per_period:
         The keys of ``engine.run_batch``: ``poincare_X``, ``poincare_V`` (P, periods), ``extremes`` (P, 4),
         ``status`` (P,), ``final`` (P, 2), ``transient`` (P,).
     """
-    P, x0, v0 = _prepare(points, x0, v0)
-    transient = int(transient)
-    periods = int(periods)
-    S = int(steps_per_period)
-    out = _empty(P, periods)
-    out["transient"] = np.full(P, transient, np.int64)
-    u = np.arange(2 * S + 1) / (2 * S)
-    for pts, idx in groups(points):
-        f = _point_fields(pts)
-        Kt, Dt = coefficients(_template(pts), u % 1.0)  # u = 1 is u = 0 of the next period
-        n = idx.size
-        r = {"poincare_X": np.empty((n, periods)), "poincare_V": np.empty((n, periods)),
-             "extremes": np.empty((n, 4)), "status": np.empty(n, np.int64), "final": np.empty((n, 2))}
-        A = f["Fa"] * f["Omega"] ** 2
-        _plain_rk4_points(x0[idx], v0[idx], f["Omega"], 2.0 * f["zeta"], f["Fm"], A * np.cos(f["phi"]),
-                          A * np.sin(f["phi"]), f["b"], np.ascontiguousarray(Kt), np.ascontiguousarray(Dt),
-                          np.cos(2 * np.pi * u), np.sin(2 * np.pi * u), S, transient, periods,
-                          r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"])
-        for k, a in r.items():
-            out[k][idx] = a
-    return out
+    return _uniform_grid_run(points, x0, v0, transient, periods, steps_per_period,
+                             lambda inputs, outputs, n: _plain_rk4_points(*inputs, *outputs))

@@ -20,9 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from ...kernels import DIVERGENCE_LIMIT
-from ...model.equation import coefficients
-from ..points import _template, groups
-from ._common import _empty, _point_fields, _prepare
+from ._common import _uniform_grid_run
 
 #: Largest number of points per chunk (a chunk's ~12 lane arrays stay in the L1 cache).
 SIMD_CHUNK = 128
@@ -149,25 +147,8 @@ def simd_rk4(points, x0, v0, *, transient: int, periods: int, steps_per_period: 
     """
     from ...kernels import numba_threads
 
-    P, x0, v0 = _prepare(points, x0, v0)
-    transient = int(transient)
-    periods = int(periods)
-    S = int(steps_per_period)
-    out = _empty(P, periods)
-    out["transient"] = np.full(P, transient, np.int64)
-    u = np.arange(2 * S + 1) / (2 * S)
-    for pts, idx in groups(points):
-        f = _point_fields(pts)
-        Kt, Dt = coefficients(_template(pts), u % 1.0)  # u = 1 is u = 0 of the next period
-        n = idx.size
+    def launch(inputs, outputs, n):
         chunk = int(min(SIMD_CHUNK, max(8, -(-n // (2 * numba_threads())) // 8 * 8 + 8)))
-        r = {"poincare_X": np.empty((n, periods)), "poincare_V": np.empty((n, periods)),
-             "extremes": np.empty((n, 4)), "status": np.empty(n, np.int64), "final": np.empty((n, 2))}
-        A = f["Fa"] * f["Omega"] ** 2
-        _simd_rk4_points(np.ascontiguousarray(x0[idx]), np.ascontiguousarray(v0[idx]), f["Omega"], 2.0 * f["zeta"],
-                         f["Fm"], A * np.cos(f["phi"]), A * np.sin(f["phi"]), f["b"], np.ascontiguousarray(Kt),
-                         np.ascontiguousarray(Dt), np.cos(2 * np.pi * u), np.sin(2 * np.pi * u), S, transient,
-                         periods, chunk, r["poincare_X"], r["poincare_V"], r["extremes"], r["status"], r["final"])
-        for k, a in r.items():
-            out[k][idx] = a
-    return out
+        _simd_rk4_points(*inputs, chunk, *outputs)
+
+    return _uniform_grid_run(points, x0, v0, transient, periods, steps_per_period, launch)
