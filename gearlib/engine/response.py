@@ -55,9 +55,8 @@ class Response:
     info : dict, optional
         What the integrator reports (``steps_per_period``, ``steps_raised``, ``tol``, ``error_estimate``,
         ``order``, ``rtol``, ``atol``, ...).
-    steps : dict, optional
-        The fast method's step nodes and located crossings of the recorded periods: {"tau", "X", "V",
-        "crossing"} (``kernels.trace_point``; what ``model.energy`` integrates over), or None.
+    _steps : dict, optional
+        ``steps`` once computed (kept; None before).
     _lle : float, optional
         The exponent ``lle`` once computed (kept; None before).
 
@@ -84,7 +83,7 @@ class Response:
     samples_per_period: int
     final_state: tuple
     info: dict = field(default_factory=dict)
-    steps: dict | None = field(default=None, repr=False, compare=False)
+    _steps: dict | None = field(default=None, repr=False, compare=False)
     _lle: float | None = field(default=None, repr=False, compare=False)
 
     @property
@@ -103,6 +102,22 @@ class Response:
             self._lle = (largest_lyapunov(self.params, *self.final_state) if self.success
                          else math.nan)
         return self._lle
+
+    @property
+    def steps(self) -> dict | None:
+        """The fast method's step nodes and located crossings of the recorded periods (traced when first asked).
+
+        {"tau", "X", "V", "crossing"} (what ``model.energy`` integrates over), kept once computed; None for the
+        reference method or a run that did not succeed. ``kernels.trace_point`` from the recording's first state (the Poincare point after ``transient``
+        periods) over the ``periods`` recorded ones at the run's ``steps_per_period``: restarting there gives
+        the run's bits, so the nodes are those of the run.
+        """
+        if self._steps is None and self.method == "fast" and self.success:
+            from .simulation import _steps
+
+            self._steps = _steps(self.params, self.transient, self.periods, float(self.poincare[0, 0]),
+                                 float(self.poincare[0, 1]), self.info["steps_per_period"])
+        return self._steps
 
     @property
     def u(self) -> np.ndarray:

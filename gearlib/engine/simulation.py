@@ -73,8 +73,8 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
     no solver step straddles a jump or a kink. ``method="fast"``: the phase-aligned compiled RK4 kernel with
     ``steps_per_period`` steps per mesh period (``gearlib.kernels``), or with the steps per period chosen for
     a final-state error of at most ``tol`` relative to the orbit's size (``engine.accuracy``; not both). The
-    fast method's response also carries the integrator's own step nodes and located crossings of the
-    recorded periods (``Response.steps``), which ``model.energy`` integrates over. A diverging run returns
+    fast method's response also gives the integrator's own step nodes and located crossings of the
+    recorded periods (``Response.steps``, traced when first asked for), which ``model.energy`` integrates over. A diverging run returns
     status 1 and a message, with the data recorded up to the divergence.
 
     Parameters
@@ -131,14 +131,10 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
     if method == "fast":
         pX, pV, ext, status, fin, sX, sV, info = _fast(params, transient, periods, x0, v0, Q, S, tol)
         xmin, xmax, fkmin, fkmax = ext
-        # from the recording's first state (the Poincare point: restarting there gives the run's bits)
-        steps = _steps(params, transient, periods, float(pX[0]), float(pV[0]), info["steps_per_period"]) \
-            if status == 0 else None
     else:
         rtol = number("rtol", rtol, 0, 1, lo_open=True, hi_open=True)
         atol = number("atol", atol, 0, 1, lo_open=True, hi_open=True)
         pX, pV, ext, status, fin, sX, sV, info = _reference(params, transient, periods, x0, v0, Q, rtol, atol)
-        steps = None
         xmin, xmax = ext
         fkmin = fkmax = np.nan
         info.update(rtol=rtol, atol=atol)
@@ -159,8 +155,7 @@ def simulate(params: Params, transient: int = TRANSIENT, periods: int = PERIODS,
     return Response(tau=tau, X=sX, V=sV, Fk=Fk, poincare=np.column_stack([pX, pV]), x_min=float(xmin),
                     x_max=float(xmax), Fk_min=float(fkmin), Fk_max=float(fkmax), status=int(status),
                     message=STATUS_MESSAGES[int(status)], params=params, method=method, transient=transient,
-                    periods=periods, samples_per_period=Q, final_state=(float(fin[0]), float(fin[1])), info=info,
-                    steps=steps)
+                    periods=periods, samples_per_period=Q, final_state=(float(fin[0]), float(fin[1])), info=info)
 
 
 def simulate_state(params: Params, transient=TRANSIENT, periods: int = PERIODS, method: str = "fast",
