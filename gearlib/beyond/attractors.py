@@ -54,6 +54,7 @@ import numpy as np
 from .. import engine as _engine
 from ..analysis import (CONVERGED_RTOL, CONVERGED_WINDOW, MAX_PERIOD, MOTION_KINDS, PERIOD_RTOL, PERIOD_RTOL_LOOSE,
                         decide, detect_period, impact_codes)
+from ..engine.points import _take
 from ..engine.settings import AUTO_BLOCK, LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD
 
 #: Periodic sets agree within this fraction of the largest spread of the Poincare sets grouped.
@@ -364,7 +365,7 @@ def recheck(points, index, groups, final, unsettled, *, periods: int = CLOUD_REC
     if not redo:
         return index, groups, 0
     first = np.asarray([groups.first[k] for k in redo])
-    take = points.take(first) if hasattr(points, "take") else [points[i] for i in first]
+    take = _take(points, first)
     r = _engine.run_batch(take, final[first, 0], final[first, 1], transient=0, periods=periods,
                           steps_per_period=steps_per_period, warn=False)
     sets, pers = list(groups.sets), list(groups.periods)
@@ -424,7 +425,7 @@ def group_attractors(poincare, status):
     """
     P = poincare.shape[0]
     ok = (np.asarray(status) == 0) & np.all(np.isfinite(poincare.reshape(P, -1)), axis=1)
-    scale = max(float(np.nanmax(np.ptp(poincare[ok], axis=1))) if ok.any() else 1.0, 1.0)
+    scale = _spread(poincare[ok])
     sets, periods = [], []
     for i in range(P):
         p, s = _set_of(poincare[i]) if ok[i] else (0, None)
@@ -580,7 +581,7 @@ def settle(points, x0, v0, known=None, *, budget: int, periods: int, steps_per_p
     integrated = r["integrated"].copy()
     out_of_budget = np.flatnonzero(reason == REASONS.index("budget"))
     if out_of_budget.size and periods > 0:
-        take = points.take(out_of_budget) if hasattr(points, "take") else [points[i] for i in out_of_budget]
+        take = _take(points, out_of_budget)
         b = _engine.run_batch(take, final[out_of_budget, 0], final[out_of_budget, 1], transient=0, periods=periods,
                               steps_per_period=steps_per_period, warn=False)
         SX[out_of_budget, :periods], SV[out_of_budget, :periods] = b["poincare_X"], b["poincare_V"]

@@ -93,7 +93,7 @@ def match(steps) -> tuple:
         attractor is found, a death at the first value where it is gone; the attractors of the first value are
         born nowhere).
     """
-    scale = max(1.0, _spread([a["set"] for s in steps for a in s if len(a["set"])]))
+    scale = _spread([a["set"] for s in steps for a in s if len(a["set"])])
     ids, events, nxt = [], [], 0
     for i, cur in enumerate(steps):
         if i == 0:

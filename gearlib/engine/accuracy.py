@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import integer, number
-from .points import _template, groups, initial_states, point_arrays
+from .points import initial_states
 from .settings import STEPS_PER_PERIOD, TOL_BASE_STEPS, TOL_MAX_STEPS, TOL_PROBE_PERIODS, TOL_RANGE
 
 #: The measured order is clamped to this range before it extrapolates the estimate (RK4: 4; below 1 the
@@ -69,12 +69,17 @@ def solver_steps(steps_per_period=None, tol=None):
 
 
 def _base_steps(points, base):
-    from .tables import steps_for
+    from .tables import step_groups
 
     out = np.empty(len(points), np.int64)
-    for pts, idx in groups(points):
-        out[idx] = steps_for(_template(pts).gear.mesh_breakpoints, point_arrays(pts)[0], base)
+    for _, idx, S in step_groups(points, base):
+        out[idx] = S
     return out
+
+
+def _clamped(order):
+    """The measured order as the extrapolation uses it: in [ORDER_MIN, ORDER_MAX], ORDER_MAX where undefined."""
+    return np.clip(np.where(np.isnan(order), ORDER_MAX, order), ORDER_MIN, ORDER_MAX)
 
 
 def error_estimates(points, x0, v0, *, base_steps: int = TOL_BASE_STEPS,
@@ -134,7 +139,7 @@ def error_estimates(points, x0, v0, *, base_steps: int = TOL_BASE_STEPS,
     with np.errstate(divide="ignore", invalid="ignore"):
         order = np.log2(d1 / d2)
     order = np.where(np.isfinite(order), order, np.nan)
-    p = np.clip(np.where(np.isnan(order), ORDER_MAX, order), ORDER_MIN, ORDER_MAX)
+    p = _clamped(order)
     est = d1 * 2.0**p / (2.0**p - 1.0)
     bad = np.zeros(P, bool)
     for r in runs:
@@ -175,7 +180,7 @@ def steps_for_tol(points, x0, v0, tol, **kw) -> dict:
     _, tol = solver_steps(None, tol)
     e = error_estimates(points, x0, v0, **kw)
     S1, est, order = e["steps"], e["estimate"], e["order"]
-    p = np.clip(np.where(np.isnan(order), ORDER_MAX, order), ORDER_MIN, ORDER_MAX)
+    p = _clamped(order)
     kmax = np.floor(np.log2(np.maximum(TOL_MAX_STEPS, S1) / S1)).astype(np.int64)
     with np.errstate(divide="ignore", invalid="ignore"):
         need = np.log2(est / tol) / p

@@ -33,7 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .convergence import converged_row
+from .convergence import _spread, converged_row
 
 #: The reasons a sequence stops (``first_stop`` info column 0).
 NONE, NEAR, CONVERGED, RECURRENT, DIVERGED = 0, 1, 2, 3, 4
@@ -158,16 +158,6 @@ def _directed(X, V, alo, ahi, blo, bhi):
 
 
 @njit(cache=True)
-def _ptp(X, lo, hi):
-    lo_v = X[lo]
-    hi_v = X[lo]
-    for k in range(lo + 1, hi):
-        lo_v = min(lo_v, X[k])
-        hi_v = max(hi_v, X[k])
-    return hi_v - lo_v
-
-
-@njit(cache=True)
 def _lag_mean(X, V, lo, hi, q):
     """Mean distance between the points q apart within X[lo:hi], V[lo:hi]."""
     s = 0.0
@@ -221,7 +211,7 @@ def recurrent(X, V, e, r, max_period, loose_rtol, window, nn_factor, extent_rati
     if converged_row(X, V, a, e, max_period, loose_rtol, window) > 0:
         return False
     for C in (X, V):
-        pa, pb = _ptp(C, a, b), _ptp(C, b, e)
+        pa, pb = _spread(C, a, b), _spread(C, b, e)   # finite points (checked above)
         if pa < extent_ratio * pb or pb < extent_ratio * pa:
             return False
     for q in range(1, min(max_period, r // 2) + 1):   # contracting onto a period-q orbit
