@@ -101,6 +101,16 @@ def pair_forces(params, tau, X, V):
     return _forces(params, _pair_stiffness(params, phase_of(tau, params.Omega)), _backlash(params, X), V)
 
 
+def _hermite(t):
+    """The cubic Hermite basis h00, h10, h01, h11 at t in [0, 1] (Hairer, Norsett & Wanner I, Sec. II.6)."""
+    return 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
+
+
+def _forcing(p, u):
+    """Fm + Fa Omega^2 cos(2 pi u + phi), the load of eq. (17) at mesh phase u."""
+    return p.Fm + p.Fa * p.Omega**2 * np.cos(2 * np.pi * u + p.phi)
+
+
 def _nodes(params, tau, X, V):
     """Integration nodes: the samples plus every mesh breakpoint of the run, as a node with the coefficients
     just before the jump and one just after (a breakpoint on a sample, e.g. u = 0, adds only the node
@@ -117,7 +127,7 @@ def _nodes(params, tau, X, V):
     h = tau[k + 1] - tau[k]
     t = np.where(on, 1.0, (tb - tau[k]) / h)
     A = rhs(tau, np.vstack([X, V]), params)[1]
-    h00, h10, h01, h11 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
+    h00, h10, h01, h11 = _hermite(t)
     xb = h00 * X[k] + h * h10 * V[k] + h01 * X[k + 1] + h * h11 * V[k + 1]
     vb = h00 * V[k] + h * h10 * A[k] + h01 * V[k + 1] + h * h11 * A[k + 1]
     tb = np.where(on, tau[j], tb)
@@ -197,9 +207,9 @@ _GAUSS_W = np.array([5.0, 8.0, 5.0]) / 18.0
 
 
 def _step_quadrature(params, steps):
-    """Quadrature over the integrator's pieces (module docstring): (tau, X, V, u, w) at the Gauss points of
-    every piece, u the mesh phase, w the weights (sum w f ~ the integral of f dtau), and (V at the first
-    node, V at the last)."""
+    """Quadrature over the integrator's pieces (module docstring): (X, V, u, w) at the Gauss points of every
+    piece, u the mesh phase, w the weights (sum w f ~ the integral of f dtau), and (V at the first node, V at
+    the last)."""
     tau, X, V = (np.asarray(steps[k], dtype=float) for k in ("tau", "X", "V"))
     T = 2 * np.pi / params.Omega
     h = np.diff(tau)
@@ -212,21 +222,19 @@ def _step_quadrature(params, steps):
 
     def accel(u, x, v):
         K, D = coefficients(params, u % 1.0)
-        return (params.Fm + params.Fa * params.Omega**2 * np.cos(2 * np.pi * u + params.phi)
-                - 2.0 * params.zeta * D * v - K * _backlash(params, x))
+        return _forcing(params, u) - 2.0 * params.zeta * D * v - K * _backlash(params, x)
 
     eps = 1e-12                                      # the coefficients on the piece's side of a breakpoint
     Aa = accel(ua + eps, X[ia], V[ia])
     Ab = accel(ub - eps, X[ib], V[ib])
     s = _GAUSS_S[None, :]
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    h00, h10, h01, h11 = _hermite(s)
     hc = h[:, None]
     Xq = h00 * X[ia, None] + hc * h10 * V[ia, None] + h01 * X[ib, None] + hc * h11 * V[ib, None]
     Vq = h00 * V[ia, None] + hc * h10 * Aa[:, None] + h01 * V[ib, None] + hc * h11 * Ab[:, None]
     uq = ua[:, None] + s * (hc / T)
-    tq = tau[ia, None] + s * hc
     w = hc * _GAUSS_W[None, :]
-    return tq.ravel(), Xq.ravel(), Vq.ravel(), uq.ravel(), w.ravel(), (V[0], V[-1])
+    return Xq.ravel(), Vq.ravel(), uq.ravel(), w.ravel(), (V[0], V[-1])
 
 
 def energy_balance(response) -> dict:
@@ -272,9 +280,9 @@ def energy_balance(response) -> dict:
     p = response.params
     steps = getattr(response, "steps", None)
     if steps is not None and len(steps["tau"]) > 1:
-        tau, X, V, u, w, (v_start, v_end) = _step_quadrature(p, steps)
+        X, V, u, w, (v_start, v_end) = _step_quadrature(p, steps)
         quad = "steps"
-        forcing = (p.Fm + p.Fa * p.Omega**2 * np.cos(2 * np.pi * u + p.phi)) * V
+        forcing = _forcing(p, u) * V
     else:
         sl = _whole_periods(response)
         tau, X, V, u = _nodes(p, response.tau[sl], response.X[sl], response.V[sl])
