@@ -37,6 +37,7 @@ from ..engine.batch import run_batch
 from ..engine.points import Points
 from ..engine.simulation import simulate
 from ..model.params import paper_params
+from .suite import _err, _labels_equal
 
 #: The periodic points of the light-load diagram the errors are measured at (no impact P1, P1 just above the
 #: jump, single-sided P2, P5, P1 at the high end).
@@ -79,11 +80,7 @@ def _runner(method, setting, transient, periods):
 def _errors(method, setting, refs, light):
     pts = Points.of(light, Omega=np.asarray(WP_OMEGAS))
     r = _runner(method, setting, WP_TRANSIENT, WP_PERIODS)(pts)
-    errs = []
-    for i, ref in enumerate(refs):
-        got = np.column_stack([r["poincare_X"][i], r["poincare_V"][i]])
-        errs.append(float(np.max(np.abs(got - ref.poincare)) / max(ref.x_max - ref.x_min, 1e-12)))
-    return errs
+    return [_err(np.column_stack([r["poincare_X"][i], r["poincare_V"][i]]), ref) for i, ref in enumerate(refs)]
 
 
 def _subset(method, n, lsoda_points=LSODA_SUBSET):
@@ -149,7 +146,6 @@ def run(quick: bool = False, points: int | None = None, lsoda_points: int = LSOD
         {"work_precision": [...], "speedup_at_equal_error": {...}, "extrapolated": {...},
         "per_step_vs_simd_rk4", "tol_1e-6_speedup", "tol_1e-6_labels_equal", "tol_1e-6_median_error", ...}.
     """
-    from ..analysis import sweep_labels
     from ..runs.sweeps import sweep
 
     reps = 1 if quick else 3
@@ -175,10 +171,8 @@ def run(quick: bool = False, points: int | None = None, lsoda_points: int = LSOD
                 fn(sub)
                 times[ms].append((time.perf_counter() - t0) * n_full / m)
         kw = dict(transient=_s.SWEEP_TRANSIENT, periods=_s.SWEEP_PERIODS, progress=False)
-        labels_equal = int(np.sum([a == b for a, b in zip(
-            *[zip(la.label.values, la.impact.values) for la in
-              (sweep_labels(sweep(light, "Omega", values, steps_per_period=256, **kw)),
-               sweep_labels(sweep(light, "Omega", values, tol=1e-6, **kw)))])]))
+        labels_equal = _labels_equal(sweep(light, "Omega", values, steps_per_period=256, **kw),
+                                     sweep(light, "Omega", values, tol=1e-6, **kw))
     frontier = []
     for (method, setting), ts in times.items():
         e = errors[(method, setting)]
