@@ -354,14 +354,14 @@ def add_solver_options(p, *, transient=TRANSIENT, periods=PERIODS, steps=STEPS_P
         p.add_argument("--periods", type=int, default=periods,
                        help=f"recorded mesh periods (default {periods}; below {2 * MAX_PERIOD} = 2 x the longest "
                             "period the classifier looks for, labels are unreliable)")
+    if tol and steps not in (None, STEPS_PER_PERIOD):
+        raise ValueError(f"steps={steps}: beside --tol the default of --steps is the library's, {STEPS_PER_PERIOD}")
     g = p.add_mutually_exclusive_group() if tol else p
     if steps is not None:
-        # beside --tol the default is None and ``steps_arg`` fills it in: argparse lets two exclusive options
-        # through when one's value is its default object (`--steps 256 --tol 1e-6`: int('256') is 256)
+        # beside --tol the default is None (the library's default, STEPS_PER_PERIOD): argparse lets two exclusive
+        # options through when one's value is its default object (`--steps 256 --tol 1e-6`: int('256') is 256)
         g.add_argument("--steps", type=int, default=None if tol else steps,
                        help=f"RK4 steps per mesh period, at least (more at small Omega; default {steps})")
-        if tol:
-            p.set_defaults(steps_default=steps)
     if tol:
         lo, hi = TOL_RANGE
         g.add_argument("--tol", type=float, metavar="TOL",
@@ -372,7 +372,7 @@ def add_solver_options(p, *, transient=TRANSIENT, periods=PERIODS, steps=STEPS_P
 def steps_arg(args) -> dict:
     """The API's arguments of the parsed --steps / --tol.
 
-    --steps is ignored when --tol is given: they exclude each other.
+    They exclude each other; an option not given is None (the library's default).
 
     Parameters
     ----------
@@ -384,11 +384,7 @@ def steps_arg(args) -> dict:
     dict
         {"steps_per_period": ..., "tol": ...}.
     """
-    tol = getattr(args, "tol", None)
-    steps = getattr(args, "steps", None)
-    if steps is None:
-        steps = getattr(args, "steps_default", None)
-    return {"steps_per_period": None if tol is not None else steps, "tol": tol}
+    return {"steps_per_period": getattr(args, "steps", None), "tol": getattr(args, "tol", None)}
 
 
 def refuse_fixed(args, *names) -> None:
