@@ -15,6 +15,7 @@ import math
 import numpy as np
 import xarray as xr
 
+from .._validate import number
 from ..model.params import Params, physical_fields, physical_scales
 from .maps import motion_map
 from .settings import MAX_KV
@@ -145,10 +146,16 @@ def safe_cells(ds, max_kv: float = MAX_KV) -> xr.DataArray:
     xarray.DataArray
         Bool: motion "P1" (periodic with period 1), impact not "double-sided", dynamic factor below ``max_kv``.
 
+    Raises
+    ------
+    ValueError
+        For ``max_kv`` not a finite number > 0 (NaN would make no cell safe).
+
     References
     ----------
     .. [1] docs/model.md, section 9.4.
     """
+    max_kv = number("max_kv", max_kv, 0.0, None, lo_open=True)
     return (ds["motion"] == SAFE_MOTION) & (ds["impact"] != "double-sided") & (ds["dynamic_factor"] < max_kv)
 
 

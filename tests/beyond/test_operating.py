@@ -83,3 +83,11 @@ def test_safe_windows_and_worst_cell_by_hand():
     rep = operating_report(ds)
     assert rep["safe"] == safe_windows(ds) and rep["worst"] == w and rep["safe_cells"] == 5 and rep["cells"] == 10
     assert rep["counts"] == {"P1": 8, "P2": 1, "chaos": 1} and rep["torque_Nm"] == 100.0
+
+
+@pytest.mark.parametrize("max_kv", [0.0, -1.0, float("nan"), float("inf")])
+def test_a_threshold_that_makes_no_cell_safe_is_refused(max_kv):
+    ds = xr.Dataset({"motion": ("c", ["P1"]), "impact": ("c", ["none"]), "dynamic_factor": ("c", [1.1])})
+    assert bool(safe_cells(ds, 1.5).all())
+    with pytest.raises(ValueError, match="max_kv"):
+        safe_cells(ds, max_kv)
