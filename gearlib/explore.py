@@ -76,7 +76,7 @@ from matplotlib.ticker import MaxNLocator
 from matplotlib.transforms import ScaledTranslation
 
 from . import plots
-from .analysis import classify, dynamic_factor, spectrum
+from .analysis import classify, dynamic_factor, peak_load, spectrum
 from .engine.tangent import largest_lyapunov
 from .engine.simulation import simulate
 from .model.equation import static_load
@@ -745,7 +745,7 @@ class Explorer:
         unit = ph["k_m_N_per_m"] * p.b_n
         F0 = static_load(p)
         kv = dynamic_factor(r.Fk_min, r.Fk_max, F0)
-        peak = (r.Fk_max if p.Fm >= 0 else r.Fk_min) * unit
+        peak = peak_load(r.Fk_min, r.Fk_max, p.Fm) * unit
         kv_text = "n/a" if not math.isfinite(kv) else f"{kv:.3f}"
         return (f"K_v = {kv_text} | largest force {_kilo(peak)}, static {_kilo(F0 * unit)}, nominal "
                 f"{_kilo(ph['mean_force_N'])} | {ph['pinion_rpm']:.0f} rpm, {ph['pinion_torque_Nm']:.4g} N·m")

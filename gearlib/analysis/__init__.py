@@ -30,7 +30,7 @@ from .chaos import chaos_bound, zero_one_test
 from .classify import classify, sweep_labels, sweep_summary
 from .contraction import Contraction, contraction
 from .decision import decide, decision
-from .dynamic_factor import dynamic_factor
+from .dynamic_factor import dynamic_factor, peak_load
 from .impact import IMPACT_STATES, IMPACT_TEXT, impact_codes, impact_names, impact_state
 from .motion import MOTION_KINDS, Decision, Motion, motion_label, unresolved
 from .period import converged_period, detect_period, n_distinct
@@ -46,6 +46,7 @@ __all__ = [
     "detect_period", "converged_period", "n_distinct", "chaos_bound", "zero_one_test", "contraction",
     "motion_label", "unresolved", "decision", "decide", "classify", "sweep_labels", "sweep_summary",
     "dynamic_factor",
+    "peak_load",
     # classes: the results
     "Motion", "Decision", "Contraction",
     # the tables of names

@@ -42,3 +42,25 @@ def dynamic_factor(Fk_min, Fk_max, static_load):
                                                                          np.nan))
     kv = np.where(np.isfinite(kv), kv, np.nan)
     return float(kv) if kv.ndim == 0 else kv
+
+
+def peak_load(Fk_min, Fk_max, Fm):
+    """The largest dynamic load in the direction of the load: Fk_max for Fm >= 0, Fk_min for a reversed load.
+
+    Parameters
+    ----------
+    Fk_min, Fk_max : float
+        The extremes of the dynamic load Fk over the recorded periods, in units of k_m b_n.
+    Fm : float
+        The mean load (its sign: which flanks carry it).
+
+    Returns
+    -------
+    float
+        The extreme of ``dynamic_factor``'s numerator, in the units of the extremes.
+
+    References
+    ----------
+    docs/model.md, section 9.2.
+    """
+    return Fk_max if Fm >= 0 else Fk_min

@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from .._validate import number
+from ..analysis import peak_load
 from ..model.params import Params, physical_fields, physical_scales
 from .maps import motion_map
 from .settings import MAX_KV
@@ -219,7 +220,7 @@ def worst_cell(ds):
     i, j = np.unravel_index(int(np.nanargmax(vals)), vals.shape)
     c = ds.isel(rpm=int(i), **{ds.attrs["y"]: int(j)})
     lle = float(c["lle"])
-    fk = float(c["Fk_max"]) if float(c["Fm"] if "Fm" in c.coords else ds.attrs["Fm"]) >= 0 else float(c["Fk_min"])
+    fk = peak_load(float(c["Fk_min"]), float(c["Fk_max"]), float(c["Fm"] if "Fm" in c.coords else ds.attrs["Fm"]))
     return {"rpm": float(c["rpm"]), ds.attrs["y"]: float(c[ds.attrs["y"]]), "motion": str(c["motion"].values),
             "impact": str(c["impact"].values), "lle": lle if math.isfinite(lle) else None,
             "dynamic_factor": float(c["dynamic_factor"]), "max_dynamic_force_N": fk * ds.attrs["force_unit_N"]}
