@@ -554,7 +554,7 @@ def settle(points, x0, v0, known=None, *, budget: int, periods: int, steps_per_p
     known = known if known is not None else Known()
     KX, KV, Ks, Kp, Ke, Kh = known.arrays()
     keep = 2 * REC_HALF
-    H = max(MAX_PERIOD + max(2 * MAX_PERIOD, CONVERGED_WINDOW), keep)
+    H = max(_engine.adaptive._history(), keep)   # the history run_until keeps (the same rule)
     budget = int(budget)
 
     def check(seqX, seqV, status, h0, t, L):

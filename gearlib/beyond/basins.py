@@ -28,7 +28,7 @@ from ..runs import executor as _executor
 from ..analysis import decide, motion_label
 from ..kernels import DIVERGENCE_LIMIT
 from ..engine.points import Points
-from ..engine.settings import LLE_PERIODS, LLE_TRANSIENT, STEPS_PER_PERIOD
+from ..engine.settings import LLE_PERIODS, LLE_TRANSIENT
 from ..model.params import Params
 from ..runs.sweeps import accuracy_attrs, cost_per_point, params_attrs
 from .._validate import integer, number
@@ -152,9 +152,9 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
     gx, gv = np.meshgrid(X0, V0, indexing="ij")
     pts = Points.of(params, Omega=np.full(n * n, params.Omega))
     choice = None
+    probes = _probe_cells(n)
     if tol is not None:  # one step count for the grid: the largest the probe cells need for ``tol``
-        cells = _probe_cells(n)
-        choice = _engine.accuracy.steps_for_tol(pts.take(cells), gx.ravel()[cells], gv.ravel()[cells], tol)
+        choice = _engine.accuracy.steps_for_tol(pts.take(probes), gx.ravel()[probes], gv.ravel()[probes], tol)
         steps_per_period = int(choice["steps_per_period"].max())
     settings = dict(transient=transient, periods=periods, steps_per_period=steps_per_period)
     arguments = dict(params=params.as_dict(), X_range=[float(X0[0]), float(X0[-1])],
@@ -165,7 +165,6 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
                   progress=progress, desc="basins", lazy=False)
     integrated = 0
     if early:
-        probes = _probe_cells(n)
         known, integrated = probe(pts.take(probes), gx.ravel()[probes], gv.ravel()[probes], budget=transient,
                                   periods=periods, steps_per_period=steps_per_period)
         R = max(2 * REC_HALF, periods)

@@ -7,13 +7,12 @@ exits 130; ``--out`` is checked before anything is computed and written atomical
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
 from ..engine.settings import LLE_PERIODS, LLE_TRANSIENT, POINT_FIELDS
-from .options import (add_param_options, add_run_options, add_solver_options, params_from_args, refuse_fixed,
-                      run_long)
+from .options import (add_param_options, add_run_options, add_solver_options, json_number, params_from_args,
+                      refuse_fixed, run_long)
 
 
 def _map_report(ds) -> dict:
@@ -23,7 +22,7 @@ def _map_report(ds) -> dict:
     exponents and factors as null.
     """
     x, y = ds.attrs["x"], ds.attrs["y"]
-    finite = lambda a: [[v if math.isfinite(v) else None for v in row] for row in a.values.tolist()]  # noqa: E731
+    finite = lambda a: [[json_number(v) for v in row] for row in a.values.tolist()]  # noqa: E731
     return {"x": x, "y": y, "x_values": ds[x].values.tolist(), "y_values": ds[y].values.tolist(),
             "motion": ds.motion.values.tolist(), "lle": finite(ds.lle), "impact": ds.impact.values.tolist(),
             "dynamic_factor": finite(ds.dynamic_factor),

@@ -11,6 +11,7 @@ engineering units (``model.physical_fields``); giving both forms of one quantity
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 
@@ -37,6 +38,22 @@ MODEL_OPTIONS = {"stiffness": STIFFNESS_MODELS, "friction": FRICTION_MODELS, "da
 #: The engineering-unit options (``model.PHYSICAL_FIELDS``): dest -> the field it sets.
 PHYSICAL_OPTIONS = {name: field for name, (field, _what, _unit) in PHYSICAL_FIELDS.items()}
 
+
+
+def json_number(v):
+    """A number for ``--json``: a float, or None for a missing or non-finite one (JSON has no NaN).
+
+    Parameters
+    ----------
+    v : float or None
+        The number.
+
+    Returns
+    -------
+    float or None
+        ``float(v)``, or None.
+    """
+    return None if v is None or not math.isfinite(v) else float(v)
 
 def _option_name(name) -> str:
     """The command-line option of a parameter or physical name: "--torque-Nm" for torque_Nm, "--Omega"."""
@@ -129,7 +146,6 @@ def _physical_changes(args) -> dict:
 
     A name whose field is also given is refused (CLIError).
     """
-    from . import CLIError
 
     given = {k: getattr(args, k) for k in PHYSICAL_OPTIONS if getattr(args, k, None) is not None}
     for name in given:
@@ -145,7 +161,6 @@ def _base_params(args):
 
     ``model.load_gear``; ``--gear`` with an explicit ``--load`` is refused (CLIError).
     """
-    from . import CLIError
 
     if getattr(args, "gear", None):
         if getattr(args, "load_given", False):

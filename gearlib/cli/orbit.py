@@ -4,14 +4,10 @@ result, with ``converged`` false and Newton's message, is printed all the same),
 from __future__ import annotations
 
 import json
-import math
 
-from .options import add_param_options, add_solver_options, params_from_args
+from .options import add_param_options, add_solver_options, json_number, params_from_args
 
 
-def _num(v):
-    v = float(v)
-    return v if math.isfinite(v) else None
 
 
 def _orbit_report(orbit) -> dict:
@@ -20,11 +16,11 @@ def _orbit_report(orbit) -> dict:
     points [[X, V], ...], multipliers [[re, im], [re, im]], stable, residual, converged, message, period,
     impact, floquet_exponent, iterations.
     """
-    return {"points": [[_num(x), _num(v)] for x, v in orbit.points],
-            "multipliers": [[_num(m.real), _num(m.imag)] for m in orbit.multipliers],
-            "stable": bool(orbit.stable), "residual": _num(orbit.residual), "converged": bool(orbit.converged),
+    return {"points": [[json_number(x), json_number(v)] for x, v in orbit.points],
+            "multipliers": [[json_number(m.real), json_number(m.imag)] for m in orbit.multipliers],
+            "stable": bool(orbit.stable), "residual": json_number(orbit.residual), "converged": bool(orbit.converged),
             "message": orbit.message, "period": int(orbit.period), "impact": orbit.impact,
-            "floquet_exponent": _num(orbit.floquet_exponent), "iterations": int(orbit.iterations)}
+            "floquet_exponent": json_number(orbit.floquet_exponent), "iterations": int(orbit.iterations)}
 
 
 def _run(args) -> int:

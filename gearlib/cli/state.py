@@ -10,7 +10,7 @@ import json
 import sys
 
 from ..engine.settings import METHODS, PERIODS, STEPS_PER_PERIOD, TRANSIENT
-from .options import add_param_options, add_solver_options, params_from_args, steps_arg
+from .options import add_param_options, add_solver_options, json_number, params_from_args, steps_arg
 
 
 def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0=0.0, v0=0.0,
@@ -54,23 +54,21 @@ def state_report(params, method="fast", transient=TRANSIENT, periods=PERIODS, x0
     ValueError
         For a bad argument (naming it, its value and the allowed range).
     """
-    import numpy as np
-
     from ..engine.simulation import simulate_state
 
-    from ..analysis import dynamic_factor
+    from ..analysis import dynamic_factor, peak_load
     from ..model.equation import static_load
 
     r, m = simulate_state(params, transient, periods, method, x0, v0,
                           steps_per_period=None if tol is not None else steps_per_period, tol=tol)
-    f = lambda v: None if v is None or not np.isfinite(v) else float(v)  # noqa: E731
+    f = json_number
     F0 = static_load(params)
     kv = dynamic_factor(r.Fk_min, r.Fk_max, F0)
     return {"motion": m.label, "period": m.period, "impact": m.impact, "lle": f(m.lle),
             "Fk_min": f(r.Fk_min), "Fk_max": f(r.Fk_max), "x_min": f(r.x_min), "x_max": f(r.x_max),
             "status": r.status, "message": r.message, "transient": r.transient,
             "dimensionless": {k: getattr(params, k) for k in ("Omega", "zeta", "b", "mu", "Fm", "Fa", "phi", "b_n")},
-            "physical": _physical_report(params, F0, kv, r.Fk_max if params.Fm >= 0 else r.Fk_min),
+            "physical": _physical_report(params, F0, kv, peak_load(r.Fk_min, r.Fk_max, params.Fm)),
             **({"steps_per_period": r.info["steps_per_period"], "error_estimate": f(r.info["error_estimate"])}
                if tol is not None else {})}
 
@@ -83,11 +81,9 @@ def _physical_report(params, static, kv, Fk_peak) -> dict:
     ``model.static_load``), max_dynamic_force_N (the largest dynamic load in the direction of the load,
     ``Fk_peak``), dynamic_factor (``kv``); forces are Fm, F_0 and Fk times k_m b_n (non-finite values null).
     """
-    import math
-
     ph = params.physical()
     unit = ph["k_m_N_per_m"] * params.b_n
-    f = lambda v: float(v) if v is not None and math.isfinite(v) else None  # noqa: E731
+    f = json_number
     return {"rpm": ph["pinion_rpm"], "mesh_frequency_Hz": ph["mesh_frequency_Hz"],
             "natural_frequency_Hz": ph["natural_frequency_Hz"], "resonance_rpm": ph["resonance_rpm"],
             "torque_Nm": ph["pinion_torque_Nm"], "backlash_um": ph["backlash_um"], "error_um": ph["error_um"],

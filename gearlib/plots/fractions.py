@@ -18,7 +18,7 @@ def _labels_along(ds, a, most=4) -> str:
     """The labels attractor ``a`` has along the sweep, in order, each once ('chaos, P4, P2')."""
     seen = []
     for lab in ds.label.values[:, a]:
-        if lab and (not seen or seen[-1] != lab) and lab not in seen:
+        if lab and lab not in seen:
             seen.append(str(lab))
     return ", ".join(seen[:most]) + (", ..." if len(seen) > most else "")
 
