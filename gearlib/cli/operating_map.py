@@ -55,8 +55,6 @@ def _run(args) -> int:
                        f"other as one value (or leave it to the gear file); got {len(ranges)} ranges")
     if not (0 < args.max_kv < float("inf")):   # also NaN: no cell would be safe
         raise CLIError(f"--max-kv={args.max_kv!r} is out of range, allowed: a finite number > 0")
-    if args.chunk is not None and args.chunk < 1:
-        raise CLIError(f"--chunk={args.chunk} is out of range, allowed: an integer >= 1")
     import argparse
 
     axis = {ranges[0]: _values(getattr(args, ranges[0]))}

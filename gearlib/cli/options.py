@@ -268,6 +268,8 @@ def run_long(args, compute, report) -> int:
     """
     from ..runs import executor, files, store
 
+    if getattr(args, "chunk", None) is not None and args.chunk < 1:
+        raise CLIError(f"--chunk={args.chunk} is out of range, allowed: an integer >= 1")
     out = files.check_directory(args.out, "--out") if args.out is not None else None  # --out '': refused
     if args.store is not None:
         st = files.check_directory(args.store, "--store") if isinstance(args.store, str) else None

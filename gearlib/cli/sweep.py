@@ -37,8 +37,6 @@ def _impact_counts(da) -> dict:
 def _run(args) -> int:
     if args.num < 1:
         raise CLIError(f"--num={args.num} is out of range, allowed: an integer >= 1")
-    if args.chunk is not None and args.chunk < 1:
-        raise CLIError(f"--chunk={args.chunk} is out of range, allowed: an integer >= 1")
     if args.start == args.stop and args.num > 1:  # as map refuses: --num copies of one point
         raise CLIError(f"--start = --stop = {args.start} with --num {args.num}, allowed: a range with --start != "
                        f"--stop (or --num 1)")

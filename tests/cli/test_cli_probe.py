@@ -188,3 +188,25 @@ def test_bad_dask_address_leaves_one_line_and_no_teardown_noise(address, tmp_pat
     assert r.returncode == 2
     lines = r.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: scheduler="), r.stderr
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", "--param", "Omega", "--start", "1", "--stop", "2", "--num", "3"],
+    ["map", "--x", "Omega:1:2:2", "--y", "zeta:0.05:0.1:2"],
+    ["basins", "--n", "2"],
+    ["fractions", "--start", "1.9", "--stop", "2.1", "--num", "2", "--samples", "4"],
+    ["operating-map", "--rpm", "1000:2000:2", "--backlash-um", "20:40:2"],
+])
+def test_every_long_run_refuses_chunk_0_before_computing(capsys, monkeypatch, argv):
+    """One check for every long run (``options.run_long``), before anything is computed."""
+    from gearlib.cli import options
+
+    real = options.run_long
+
+    def guarded(args, compute, report):
+        return real(args, lambda: pytest.fail("computed"), report)
+
+    monkeypatch.setattr(options, "run_long", guarded)
+    for mod in ("sweep", "map", "basins", "fractions", "operating_map"):
+        monkeypatch.setattr(f"gearlib.cli.{mod}.run_long", guarded)
+    one_error(capsys, *argv, "--chunk", "0", match="--chunk=0 is out of range, allowed: an integer >= 1")
