@@ -45,7 +45,6 @@ import gearlib
 from gearlib import plots, sweep
 from gearlib.beyond import operating
 from gearlib.model import iso6336, physical_fields, physical_scales
-from gearlib.model import stiffness as st
 
 t_start = time.perf_counter()
 
@@ -81,12 +80,12 @@ gear, point = gearlib.load_gear(gear_file)
 print(pathlib.Path(gear_file).read_text())
 phys = point.physical()
 scales = physical_scales(gear, point.b_n)
-iso = iso6336.method_b(gear, phys["pinion_torque_Nm"])
-k_m = st.mean_mesh_stiffness(gear)
-k_min, k_max = st.single_pair_extremes(gear)
+cmp = iso6336.compare(gear, phys["pinion_torque_Nm"])     # what `geometry --json` prints beside the geometry
 comparison = pd.DataFrame(
-    {"gearlib": [k_m * 1e-9 / gear.face_width, k_max * 1e-9 / gear.face_width, scales["rpm"]],
-     "ISO 6336-1 method B": [iso["c_gamma_alpha_N_per_mm_um"], iso["c_prime_N_per_mm_um"], iso["n_E1_rpm"]]},
+    {"gearlib": [cmp["k_mean_N_per_mm_um"], cmp["k_single_max_N_per_m"] * 1e-9 / gear.face_width,
+                 cmp["resonance_rpm"]],
+     "ISO 6336-1 method B": [cmp["iso6336_c_gamma_alpha_N_per_mm_um"], cmp["iso6336_c_prime_N_per_mm_um"],
+                             cmp["iso6336_n_E1_rpm"]]},
     index=["mean mesh stiffness per face width [N/(mm·µm)] (k_m/b; c_γα)",
            "single-pair stiffness per face width [N/(mm·µm)] (largest k/b; c')",
            "resonance speed of the pinion [rpm] (Ω = 1; n_E1)"])
@@ -94,7 +93,8 @@ comparison["gearlib / ISO"] = comparison["gearlib"] / comparison["ISO 6336-1 met
 display(comparison.round(3))
 print(f"contact ratio {gear.contact_ratio:.3f}, equivalent mass m_e = {gear.m_e:.4g} kg; operating point: "
       f"{phys['pinion_rpm']:.0f} rpm (Ω = {point.Omega:.3f}), {phys['pinion_torque_Nm']:.4g} N·m (line load "
-      f"{iso['line_load_N_per_mm']:.0f} N/mm{'' if iso['c_prime_valid'] else ', below the 100 N/mm of ISO c′'}), "
+      f"{cmp['iso6336_line_load_N_per_mm']:.0f} N/mm"
+      f"{'' if cmp['iso6336_c_prime_valid'] else ', below the 100 N/mm of ISO c′'}), "
       f"backlash {phys['backlash_um']:.4g} µm, transmission error {phys['error_um']:.3g} µm")
 
 # %% [markdown]
@@ -111,7 +111,7 @@ lo, hi = rpm_range if rpm_range is not None else (0.05 * scales["rpm"], 1.6 * sc
 rpm = np.linspace(lo, hi, n_speed)
 ds = sweep(point, "Omega", physical_fields(gear, point.b_n, rpm=rpm)["Omega"], transient=transient,
            periods=periods, progress=False).assign_coords(rpm=("Omega", rpm))
-resonances = {"Ω = 1 (gearlib)": scales["rpm"], "$n_{E1}$ (ISO 6336-1)": iso["n_E1_rpm"]}
+resonances = {"Ω = 1 (gearlib)": scales["rpm"], "$n_{E1}$ (ISO 6336-1)": cmp["iso6336_n_E1_rpm"]}
 fig = plots.dynamic_factor_curve(ds, x="rpm", max_kv=max_kv, title=f"{name}: dynamic factor over speed",
                                  resonances=resonances)
 display(Image(plots.save(fig, f"{fig_dir}/{name}_dynamic_factor", formats=formats)[0], width=640))

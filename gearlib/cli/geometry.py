@@ -37,17 +37,10 @@ def _gear_from_args(args):
 def _geometry_report(gear, torque_Nm=None) -> dict:
     """Geometry and stiffness numbers of a gear pair beside the ISO 6336-1 method B values: ``geometry --json``.
 
-    Geometry (``GearPair.summary()``, lengths in mm) and stiffness numbers: k_mean_N_per_m (mean PE mesh
-    stiffness k_m) and k_mean_N_per_mm_um (the same per unit face width), k_single_min/max_N_per_m (single-pair
-    PE stiffness over the contact), k_hertz_N_per_m, fit_rel_error, resonance_rpm (gearlib's: the pinion speed
-    of Omega = 1, omega_n = sqrt(k_m/m_e)); beside them the ISO 6336-1 method B values
-    (``model.iso6336.method_b``): iso6336_c_prime_N_per_mm_um, iso6336_c_gamma_alpha_N_per_mm_um / _N_per_m,
-    iso6336_n_E1_rpm, iso6336_line_load_N_per_mm and iso6336_c_prime_valid (with ``torque_Nm``: whether its line
-    load reaches the 100 N/mm c' assumes; else None), and the ratios k_mean_over_iso and resonance_over_iso.
+    Geometry (``GearPair.summary()``, lengths in mm), then gearlib's stiffness numbers beside the ISO 6336-1
+    method B values and their ratios (``model.iso6336.compare``).
     """
     from ..model import iso6336
-    from ..model import stiffness as st
-    from ..model.params import physical_scales
 
     out = {
         "z1": gear.z1, "z2": gear.z2, "module_mm": gear.module_mm, "face_width_mm": gear.face_width_mm,
@@ -58,27 +51,7 @@ def _geometry_report(gear, torque_Nm=None) -> dict:
     out.update({k: (float(v) if not isinstance(v, int) else v) for k, v in gear.summary().items()})
     out["line_of_action_mm"] = gear.line_of_action * 1e3
     out["single_pair_duration"] = 2.0 - gear.contact_ratio if gear.n_pairs == 2 else None
-    k_m = st.mean_mesh_stiffness(gear)
-    kmin, kmax = st.single_pair_extremes(gear)
-    iso = iso6336.method_b(gear, torque_Nm)
-    resonance = physical_scales(gear)["rpm"]
-    out.update({
-        "k_mean_N_per_m": k_m,
-        "k_mean_N_per_mm_um": k_m * 1e-9 / gear.face_width,
-        "k_single_min_N_per_m": kmin,
-        "k_single_max_N_per_m": kmax,
-        "k_hertz_N_per_m": st.hertz_stiffness(gear),
-        "fit_rel_error": st.fit_error(gear),
-        "resonance_rpm": resonance,
-        "iso6336_c_prime_N_per_mm_um": iso["c_prime_N_per_mm_um"],
-        "iso6336_c_gamma_alpha_N_per_mm_um": iso["c_gamma_alpha_N_per_mm_um"],
-        "iso6336_c_gamma_alpha_N_per_m": iso["c_gamma_alpha_N_per_m"],
-        "iso6336_n_E1_rpm": iso["n_E1_rpm"],
-        "iso6336_line_load_N_per_mm": iso["line_load_N_per_mm"],
-        "iso6336_c_prime_valid": iso["c_prime_valid"],
-        "k_mean_over_iso": k_m / iso["c_gamma_alpha_N_per_m"],
-        "resonance_over_iso": resonance / iso["n_E1_rpm"],
-    })
+    out.update(iso6336.compare(gear, torque_Nm))
     if out["single_pair_duration"] is None:
         del out["single_pair_duration"]
     return out

@@ -195,3 +195,57 @@ def method_b(gear: GearPair, torque_Nm: float | None = None) -> dict:
         w = line_load(gear, torque_Nm)
         out.update(line_load_N_per_mm=w, c_prime_valid=bool(w >= LINE_LOAD_MIN))
     return out
+
+
+def compare(gear: GearPair, torque_Nm: float | None = None) -> dict:
+    """gearlib's stiffness and resonance speed of a pair beside the ISO 6336-1 method B values.
+
+    gearlib's potential-energy numbers (``model.stiffness``): the mean mesh stiffness k_m, the single-pair
+    extremes over the contact, the Hertz stiffness, the fit error and the resonance speed (the pinion speed of
+    Omega = 1, omega_n = sqrt(k_m / m_e)); beside them ``method_b`` and the ratios. What ``geometry --json``
+    and notebook 06 show (docs/model.md, section 9, for why they differ).
+
+    Parameters
+    ----------
+    gear : GearPair
+        The pair.
+    torque_Nm : float, optional
+        The pinion torque (for the line load and whether c' applies).
+
+    Returns
+    -------
+    dict
+        k_mean_N_per_m, k_mean_N_per_mm_um (per unit face width), k_single_min_N_per_m, k_single_max_N_per_m,
+        k_hertz_N_per_m, fit_rel_error, resonance_rpm; iso6336_c_prime_N_per_mm_um,
+        iso6336_c_gamma_alpha_N_per_mm_um, iso6336_c_gamma_alpha_N_per_m, iso6336_n_E1_rpm,
+        iso6336_line_load_N_per_mm, iso6336_c_prime_valid (None without ``torque_Nm``); k_mean_over_iso and
+        resonance_over_iso.
+
+    References
+    ----------
+    ISO 6336-1:2006, clause 9 (method B) and 6.5 (n_E1); docs/model.md, section 9.
+    """
+    from . import stiffness as st
+    from .params import physical_scales
+
+    k_m = st.mean_mesh_stiffness(gear)
+    kmin, kmax = st.single_pair_extremes(gear)
+    iso = method_b(gear, torque_Nm)
+    resonance = physical_scales(gear)["rpm"]
+    return {
+        "k_mean_N_per_m": k_m,
+        "k_mean_N_per_mm_um": k_m * 1e-9 / gear.face_width,
+        "k_single_min_N_per_m": kmin,
+        "k_single_max_N_per_m": kmax,
+        "k_hertz_N_per_m": st.hertz_stiffness(gear),
+        "fit_rel_error": st.fit_error(gear),
+        "resonance_rpm": resonance,
+        "iso6336_c_prime_N_per_mm_um": iso["c_prime_N_per_mm_um"],
+        "iso6336_c_gamma_alpha_N_per_mm_um": iso["c_gamma_alpha_N_per_mm_um"],
+        "iso6336_c_gamma_alpha_N_per_m": iso["c_gamma_alpha_N_per_m"],
+        "iso6336_n_E1_rpm": iso["n_E1_rpm"],
+        "iso6336_line_load_N_per_mm": iso["line_load_N_per_mm"],
+        "iso6336_c_prime_valid": iso["c_prime_valid"],
+        "k_mean_over_iso": k_m / iso["c_gamma_alpha_N_per_m"],
+        "resonance_over_iso": resonance / iso["n_E1_rpm"],
+    }
