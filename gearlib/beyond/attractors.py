@@ -640,11 +640,18 @@ def probe(points, x0, v0, *, budget: int, periods: int, steps_per_period: int = 
     integrated : int
         The periods integrated.
     """
+    _, _, g, integrated = _probed(points, x0, v0, budget, periods, steps_per_period)
+    return Known.of(g), integrated
+
+
+def _probed(points, x0, v0, budget, periods, steps_per_period):
+    """``probe``'s steps, with what the fraction mapper also needs: (settle's result, each state's attractor,
+    the Groups, the periods integrated including the rechecks)."""
     r = settle(points, x0, v0, None, budget=budget, periods=periods, steps_per_period=steps_per_period)
     sets, pers, _ = _state_sets(r)
     index, g = group(sets, pers)
     index, g, extra = recheck(points, index, g, r["final"], _unsettled(r), steps_per_period=steps_per_period)
-    return Known.of(g), int(r["integrated"].sum()) + extra
+    return r, index, g, int(r["integrated"].sum()) + extra
 
 
 def describe(points, x0, v0, *, periods: int, steps_per_period: int = STEPS_PER_PERIOD) -> dict:

@@ -42,7 +42,8 @@ from ..model.params import FLOAT_FIELDS, Params
 from ..runs import executor as _executor
 from ..runs.sweeps import accuracy_attrs, cost_per_point, params_attrs
 from .._validate import choice, integer, number, numbers
-from .attractors import Known, _set_of, _state_sets, _unsettled, describe, group, recheck, same_orbits, settle
+from .attractors import (Known, _probed, _set_of, _state_sets, _unsettled, describe, group, recheck, same_orbits,
+                         settle)
 from .matching import match
 from .settings import BASIN_PERIODS, BASIN_TRANSIENT, FRACTION_FIELDS, FRACTION_SAMPLES
 
@@ -153,10 +154,7 @@ def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods
     if tol is not None:
         chosen = steps_for_tol(at(n_pr), px, pv, tol)
         steps_per_period = int(chosen["steps_per_period"].max())
-    r0 = settle(at(n_pr), px, pv, None, budget=transient, periods=periods, steps_per_period=steps_per_period)
-    s0, p0, _ = _state_sets(r0)
-    i0, g0 = group(s0, p0)
-    i0, g0, extra0 = recheck(at(n_pr), i0, g0, r0["final"], _unsettled(r0), steps_per_period=steps_per_period)
+    r0, i0, g0, integrated0 = _probed(at(n_pr), px, pv, transient, periods, steps_per_period)
     known = Known.of(g0)
     r1 = settle(at(N), x0, v0, known, budget=transient, periods=periods, steps_per_period=steps_per_period)
     s1, p1, near1 = _state_sets(r1)
@@ -204,7 +202,7 @@ def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods
             out["branch"][k] = bid[j]
     out["n_attractors"] = n_att
     out["stopped"], out["reason"] = r1["stopped"], r1["reason"]
-    out["integrated"] = int(r0["integrated"].sum() + r1["integrated"].sum() + d["integrated"] + extra0 + extra1)
+    out["integrated"] = int(integrated0 + r1["integrated"].sum() + d["integrated"] + extra1)
     return out
 
 
