@@ -654,6 +654,32 @@ def _probed(points, x0, v0, budget, periods, steps_per_period):
     return r, index, g, int(r["integrated"].sum()) + extra
 
 
+def _merge_same(target, index):
+    """Merge the attractors that ``same_orbits`` found to be one orbit into the first of them.
+
+    Parameters
+    ----------
+    target : ndarray of int
+        For each attractor, the first one of its orbit (``same_orbits``; itself for a first one).
+    index : ndarray of int
+        Each state's attractor (-1: none).
+
+    Returns
+    -------
+    index : ndarray of int
+        Each state's attractor among the first ones, renumbered 0, 1, ... in their order (-1 kept).
+    roots : ndarray of int
+        The first ones, in order (the attractors kept).
+    """
+    target = np.asarray(target)
+    roots = np.flatnonzero(target == np.arange(target.size))
+    if not target.size:
+        return index, roots
+    renum = np.full(target.size, -1)
+    renum[roots] = np.arange(roots.size)
+    return np.where(index >= 0, renum[target[np.maximum(index, 0)]], -1), roots
+
+
 def describe(points, x0, v0, *, periods: int, steps_per_period: int = STEPS_PER_PERIOD) -> dict:
     """The attractors reached from some states, each described from one state at its stop.
 

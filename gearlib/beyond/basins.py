@@ -33,7 +33,7 @@ from ..model.params import Params
 from ..runs.sweeps import accuracy_attrs, cost_per_point, params_attrs
 from .._validate import integer, number
 from .attractors import (NN_FACTOR, REASONS, REC_HALF, REC_MIN, SET_RTOL, _orbit_set, _state_sets, _unsettled,
-                         describe, group, group_attractors, probe, recheck, same_orbits, settle)
+                         describe, group, group_attractors, _merge_same, probe, recheck, same_orbits, settle)
 from .fractions import fractions  # noqa: F401  (``basins.fractions``: the fractions along a parameter)
 from .settings import BASIN_PERIODS, BASIN_TRANSIENT
 
@@ -211,10 +211,8 @@ def basins(params: Params, X_range, V_range, n: int, *, transient: int = BASIN_T
         d = describe(pts.take(np.asarray(reps, int)), r["final"][reps, 0], r["final"][reps, 1], periods=periods,
                      steps_per_period=steps_per_period)
         integrated += int(d["integrated"])
-        same = same_orbits(d, g.scale)       # one orbit found twice: into the first (in grid order)
-        keep = np.flatnonzero(same == np.arange(k))
-        renum = np.cumsum(same == np.arange(k)) - 1
-        index = np.where(index >= 0, renum[same[np.maximum(index, 0)]], -1) if k else index
+        # one orbit found twice: into the first (in grid order)
+        index, keep = _merge_same(same_orbits(d, g.scale), index)
         reps, pers, k = [reps[j] for j in keep], [pers[j] for j in keep], keep.size
         records = np.stack([d["record_X"][keep], d["record_V"][keep]], axis=-1)
         lle = d["lle"][keep]

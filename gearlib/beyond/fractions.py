@@ -42,8 +42,8 @@ from ..model.params import FLOAT_FIELDS, Params
 from ..runs import executor as _executor
 from ..runs.sweeps import accuracy_attrs, cost_per_point, params_attrs
 from .._validate import choice, integer, number, numbers
-from .attractors import (Known, _probed, _set_of, _state_sets, _unsettled, describe, group, recheck, same_orbits,
-                         settle)
+from .attractors import (Known, _probed, _set_of, _state_sets, _unsettled, describe, group, _merge_same, recheck,
+                         same_orbits, settle)
 from .matching import match
 from .settings import BASIN_PERIODS, BASIN_TRANSIENT, FRACTION_FIELDS, FRACTION_SAMPLES
 
@@ -167,11 +167,8 @@ def _one_value(base, name, value, seeds, bX, bV, bid, x0, v0, transient, periods
     d = describe(at(K), fin[firsts, 0], fin[firsts, 1], periods=periods, steps_per_period=steps_per_period)
     target = np.arange(len(g))
     target[:K] = same_orbits(d, g.scale)             # one orbit found twice: into the first, renumbered
-    kept = np.unique(target)
-    renum = np.full(len(g), -1)
-    renum[kept] = np.arange(kept.size)
-    index = np.where(index >= 0, renum[target[np.maximum(index, 0)]], -1)
-    keep = [j for j in range(K) if target[j] == j]
+    index, kept = _merge_same(target, index)
+    keep = [int(j) for j in kept if j < K]
     d = {key: (v[keep] if isinstance(v, np.ndarray) else v) for key, v in d.items()}
     n_att, K = kept.size, len(keep)
     out = {k: np.full(shape if shape else (), fill, dt) for k, (shape, dt, fill) in _outputs(N, periods, tol).items()}
